@@ -42,7 +42,8 @@ pub mod hydrodynamics;
 pub mod hydrostatics;
 pub mod plots;
 pub mod rules;
-
 pub mod ship;
+pub mod statistics;
+pub mod timedomain;
 pub mod units;
 pub mod waves;
