@@ -12,6 +12,7 @@ pub mod hydrostatics;
 pub mod loading;
 pub mod rao;
 pub mod seastates;
+pub mod simulate;
 pub mod waves;
 
 use clap::{Parser, Subcommand};
@@ -74,6 +75,9 @@ pub enum Command {
     Waves(waves::WavesArgs),
     /// Linear RAOs by strip theory (frequency domain, App 2 [3.2.2]).
     Rao(rao::RaoArgs),
+    /// One non-linear time-domain simulation of heave, roll and pitch (Sec 1 [3.1]) in an
+    /// NR 667 sea or a regular wave: roll statistics, record (CSV) and figure.
+    Simulate(simulate::SimulateArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -111,6 +115,7 @@ pub fn main() -> ExitCode {
         Command::Loading(a) => loading::run(a, &out),
         Command::Gz(a) => gz::run(a, &out),
         Command::DecayFit(a) => decay_fit::run(a, &out),
+        Command::Simulate(a) => simulate::run(a, &out),
         Command::Damping(a) => damping::run(a, &out),
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),

@@ -3,8 +3,41 @@
 //! radiation through memory functions (Cummins, state-space form), linear diffraction, and
 //! linear + quadratic viscous roll damping (Sec 1 [3.2.5]).
 //!
-//! * [`restoring`]: Froude-Krylov + hydrostatic loads on the instantaneous wetted hull, by
-//!   sections (Sec 1 [3.1.2]), validated against the panel integration of
-//!   [`crate::hydrostatics`].
+//! * [`model`]: the equations of motion and their sea-independent parts (mass, A∞, radiation
+//!   filters, speed terms, viscous roll damping, diffraction transfer functions).
+//! * [`restoring`]: Froude-Krylov + hydrostatic loads on the instantaneous wetted hull
+//!   (Sec 1 [3.1.2]).
+//! * [`input`]: the wave input of one realization at the stations and the diffraction forces,
+//!   synthesised once per (Tz, β, V, seed) for unit Hs and reused for every Hs (linear in Hs).
+//! * [`simulate`]: the integrator (fixed-step RK4 on motions and radiation states) and the
+//!   calm-water equilibrium of the model.
 
+pub mod input;
+pub mod model;
 pub mod restoring;
+pub mod simulate;
+
+use thiserror::Error;
+
+/// Errors of the time-domain model and simulation.
+#[derive(Debug, Error)]
+pub enum TimeDomainError {
+    /// Bad input (named, with the valid range).
+    #[error("time-domain model: {0}")]
+    Input(String),
+    /// The linear hydrodynamics could not be computed.
+    #[error(transparent)]
+    Hydro(#[from] crate::hydrodynamics::HydroError),
+    /// The memory functions could not be computed or fitted.
+    #[error(transparent)]
+    Memory(#[from] crate::hydrodynamics::retardation::MemoryError),
+    /// The restoring model could not be built.
+    #[error(transparent)]
+    Restoring(#[from] restoring::RestoringError),
+    /// The wave input could not be synthesised.
+    #[error(transparent)]
+    Waves(#[from] crate::waves::WaveError),
+    /// The simulation diverged or the model has no equilibrium.
+    #[error("simulation: {0}")]
+    Diverged(String),
+}

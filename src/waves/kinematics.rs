@@ -316,6 +316,8 @@ pub struct KinematicsSynth {
     b32: Vec<f32>,
     c32: Vec<f32>,
     outputs: Outputs,
+    /// Built by [`KinematicsSynth::from_transfer`]: rows are not (quantity, point) pairs.
+    custom: bool,
     n_points: usize,
     n_comp: usize,
     rows: usize,
@@ -388,16 +390,73 @@ impl KinematicsSynth {
                 }
             }
         }
+        Ok(Self::with_matrix(
+            field, a, rows, outputs, n_points, dt_s, t0_s,
+        ))
+    }
+
+    /// Prepares the synthesis of `n_rows` arbitrary **linear** quantities of the wave field:
+    /// row r at time t is Re Σᵢ H_r(cᵢ)·aᵢ·e^{iφᵢ}·e^{−iωeᵢ t} for the transfer function
+    /// `transfer(r, i, cᵢ)` (row, component index, component) (complex, per metre of component amplitude, spatial phase included:
+    /// e.g. `e^{i kx x}` for the elevation at (x, 0), or a diffraction force per unit amplitude
+    /// conjugated into this e^{−iωe t} convention). Same blocks, same cost per row as [`new`].
+    ///
+    /// [`new`]: KinematicsSynth::new
+    pub fn from_transfer(
+        field: &EncounterField,
+        n_rows: usize,
+        dt_s: f64,
+        t0_s: f64,
+        transfer: impl Fn(usize, usize, &EncounterComponent) -> nalgebra::Complex<f64>,
+    ) -> Result<KinematicsSynth, WaveError> {
+        check_range("dt_s", dt_s, 1e-4, 100.0, "time step 0.0001–100 s")?;
+        check_range("t0_s", t0_s, -1e7, 1e7, "start time within ±10⁷ s")?;
+        if n_rows == 0 || field.components.is_empty() {
+            return Err(WaveError::Size(
+                "kinematics: need at least one row and one component".into(),
+            ));
+        }
+        let width = 2 * field.components.len();
+        if n_rows.saturating_mul(width) > 400_000_000 {
+            return Err(WaveError::Size(format!(
+                "kinematics: {n_rows} rows × {width} too large for one synthesiser"
+            )));
+        }
+        let mut a = vec![0.0; n_rows * width];
+        for r in 0..n_rows {
+            for (i, c) in field.components.iter().enumerate() {
+                let h =
+                    transfer(r, i, c) * nalgebra::Complex::from_polar(c.amplitude_m, c.phase_rad);
+                a[r * width + 2 * i] = h.re;
+                a[r * width + 2 * i + 1] = h.im;
+            }
+        }
+        let mut synth = Self::with_matrix(field, a, n_rows, Outputs::ELEVATION, n_rows, dt_s, t0_s);
+        synth.custom = true;
+        Ok(synth)
+    }
+
+    fn with_matrix(
+        field: &EncounterField,
+        a: Vec<f64>,
+        rows: usize,
+        outputs: Outputs,
+        n_points: usize,
+        dt_s: f64,
+        t0_s: f64,
+    ) -> KinematicsSynth {
+        let n_comp = field.components.len();
         let omega_e: Vec<f64> = field.components.iter().map(|c| c.omega_e).collect();
         let rot_c = omega_e.iter().map(|&w| libm::cos(w * dt_s)).collect();
         let rot_s = omega_e.iter().map(|&w| libm::sin(w * dt_s)).collect();
         let block_len = Self::DEFAULT_BLOCK_LEN;
-        Ok(KinematicsSynth {
+        KinematicsSynth {
             precision: Precision::F64,
             a32: Vec::new(),
             b32: Vec::new(),
             c32: Vec::new(),
             outputs,
+            custom: false,
             n_points,
             n_comp,
             rows,
@@ -405,12 +464,12 @@ impl KinematicsSynth {
             omega_e,
             rot_c,
             rot_s,
-            b: vec![0.0; width * block_len],
+            b: vec![0.0; 2 * n_comp * block_len],
             dt_s,
             t0_s,
             next_step: 0,
             block_len,
-        })
+        }
     }
 
     /// Sets the steps per block (1–4096): longer blocks amortise the GEMM better, shorter ones
@@ -449,8 +508,12 @@ impl KinematicsSynth {
         self.block_len
     }
 
-    /// The row of `quantity` at point `point`, if that quantity is enabled.
+    /// The row of `quantity` at point `point`, if that quantity is enabled (`None` for a
+    /// synthesiser built from transfer functions, whose rows are the caller's).
     pub fn row(&self, quantity: Quantity, point: usize) -> Option<usize> {
+        if self.custom {
+            return None;
+        }
         row_of(self.outputs, self.n_points, quantity, point)
     }
 

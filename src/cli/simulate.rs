@@ -1,0 +1,325 @@
+//! `paroll simulate`: one non-linear time-domain simulation of heave, roll and pitch
+//! (NR 667 Sec 1 [3.1], App 2 [3.2.3]) in a short-crested NR 667 sea (PM, cos^8, one
+//! realization; Sec 1 [3.2.1], [3.3.1]–[3.3.2]) or in a regular wave; prints the roll statistics
+//! and the speed of the run, writes the record (CSV) and a time-series figure.
+
+use super::Output;
+use super::gz::pick_condition;
+use crate::plots::{self, Figure, legend, padded_range, xy_chart};
+use crate::ship::Ship;
+use crate::timedomain::input::WaveInput;
+use crate::timedomain::model::{ModelOptions, MotionModel};
+use crate::timedomain::restoring::SectionRestoring;
+use crate::timedomain::simulate::{Record, SimulationOptions, Simulator};
+use crate::units::{G, kn_to_ms};
+use crate::waves::{EncounterComponent, EncounterField, Realization, WaveSpec};
+use clap::Args;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::io::Write;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// Arguments of `paroll simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Ship definition file (TOML).
+    #[arg(long)]
+    pub ship: PathBuf,
+    /// Loading condition: its name or its 1-based index in the ship file (default: the first).
+    #[arg(long)]
+    pub condition: Option<String>,
+    /// Ship speed, kn.
+    #[arg(long = "speed-kn", default_value_t = 0.0)]
+    pub speed_kn: f64,
+    /// Heading β, deg: 0 following seas, 90 waves from starboard, 180 head seas.
+    #[arg(long = "heading-deg", default_value_t = 180.0)]
+    pub heading_deg: f64,
+    /// Significant wave height Hs, m (irregular sea).
+    #[arg(long = "hs-m", default_value_t = 5.0)]
+    pub hs_m: f64,
+    /// Mean zero-crossing period Tz, s (irregular sea).
+    #[arg(long = "tz-s", default_value_t = 10.5)]
+    pub tz_s: f64,
+    /// Realization index (0-based; NR 667 asks for 20 per combination).
+    #[arg(long, default_value_t = 0)]
+    pub realization: u32,
+    /// Base seed of the random phases.
+    #[arg(long, default_value_t = 667)]
+    pub seed: u64,
+    /// Regular wave instead of the irregular sea: its height H (crest to trough), m.
+    #[arg(long = "wave-height-m")]
+    pub wave_height_m: Option<f64>,
+    /// Regular wave period, s (with --wave-height-m).
+    #[arg(long = "wave-period-s", default_value_t = 10.0)]
+    pub wave_period_s: f64,
+    /// Record length after the ramp, s (NR 667 Sec 1 [3.3.2]: 3600).
+    #[arg(long = "duration-s", default_value_t = 3600.0)]
+    pub duration_s: f64,
+    /// Time step, s.
+    #[arg(long = "dt-s", default_value_t = 0.2)]
+    pub dt_s: f64,
+    /// Initial heel (seed of the roll), deg.
+    #[arg(long = "initial-heel-deg", default_value_t = 0.5)]
+    pub initial_heel_deg: f64,
+    /// Number of sections of the restoring model.
+    #[arg(long, default_value_t = 40)]
+    pub stations: usize,
+    /// Write the record (t, heave, roll, pitch) as CSV to this file.
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+    /// Write the time-series figure (SVG and PNG) into this folder.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// The summary printed (and the JSON document).
+#[derive(Debug, serde::Serialize)]
+struct Summary {
+    ship: String,
+    condition: String,
+    gm_m: f64,
+    speed_kn: f64,
+    heading_deg: f64,
+    sea: String,
+    duration_s: f64,
+    dt_s: f64,
+    natural_roll_period_s: f64,
+    max_roll_deg: f64,
+    rms_roll_deg: f64,
+    max_heave_m: f64,
+    max_pitch_deg: f64,
+    capsized_at_s: Option<f64>,
+    model_build_s: f64,
+    run_s: f64,
+    real_time_factor: f64,
+    warnings: Vec<String>,
+}
+
+/// Runs `paroll simulate`.
+pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
+    let ship = Ship::load(&args.ship)?;
+    let cond = pick_condition(&ship, args.condition.as_deref())?;
+    anyhow::ensure!(
+        (0.0..=40.0).contains(&args.speed_kn),
+        "--speed-kn must be 0–40, got {}",
+        args.speed_kn
+    );
+    anyhow::ensure!(
+        args.dt_s > 0.0 && args.dt_s <= 2.0,
+        "--dt-s must be in (0, 2] s, got {}",
+        args.dt_s
+    );
+    anyhow::ensure!(
+        args.duration_s > 0.0 && args.duration_s <= 36_000.0,
+        "--duration-s must be in (0, 36000] s, got {}",
+        args.duration_s
+    );
+    let speed = kn_to_ms(args.speed_kn);
+    let beta = args.heading_deg.to_radians();
+    let t0 = Instant::now();
+    let model = MotionModel::build(&ship, &cond, speed, &ModelOptions::default())?;
+    let restoring = SectionRestoring::new(&ship.hull, args.stations, ship.rho())?;
+    let sim = Simulator::new(&model, &restoring, &cond.pose)?;
+    let build_s = t0.elapsed().as_secs_f64();
+    let (field, hs, sea) = match args.wave_height_m {
+        Some(h) => {
+            anyhow::ensure!(
+                h >= 0.0 && args.wave_period_s > 1.0,
+                "regular wave: height ≥ 0 m and period > 1 s"
+            );
+            let w = 2.0 * std::f64::consts::PI / args.wave_period_s;
+            let k = w * w / G;
+            let (s, c) = beta.sin_cos();
+            let comp = EncounterComponent {
+                amplitude_m: 0.5,
+                omega: w,
+                omega_e: w - k * speed * c,
+                k,
+                kx: k * c,
+                ky: k * s,
+                phase_rad: 0.0,
+            };
+            let f = EncounterField {
+                components: vec![comp],
+                beta_rad: beta,
+                speed_ms: speed,
+            };
+            (
+                f,
+                h,
+                format!("regular wave H {h} m, T {} s", args.wave_period_s),
+            )
+        }
+        None => {
+            let spec = WaveSpec::nr667(args.tz_s)?;
+            let real = Realization::generate(&spec, args.seed, args.realization)?;
+            (
+                EncounterField::new(&real, beta, speed)?,
+                args.hs_m,
+                format!(
+                    "PM Hs {} m Tz {} s, cos^8, realization {} (seed {})",
+                    args.hs_m, args.tz_s, args.realization, args.seed
+                ),
+            )
+        }
+    };
+    let drafts = restoring.station_drafts_m(&cond.pose);
+    let mut input = WaveInput::new(&field, &model, restoring.stations_x_m(), &drafts, args.dt_s)?;
+    let opts = SimulationOptions {
+        dt_s: args.dt_s,
+        duration_s: args.duration_s,
+        initial_heel_rad: args.initial_heel_deg.to_radians(),
+        ..SimulationOptions::default()
+    };
+    let t1 = Instant::now();
+    let rec = sim.run(&mut input, hs, &opts)?;
+    let run_s = t1.elapsed().as_secs_f64();
+    let amax = |v: &[f64]| v.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+    let rms =
+        (rec.roll_rad.iter().map(|r| r * r).sum::<f64>() / rec.roll_rad.len().max(1) as f64).sqrt();
+    let simulated = rec.roll_rad.len() as f64 * rec.dt_s + opts.ramp_s;
+    let summary = Summary {
+        ship: ship.file.ship.name.clone(),
+        condition: cond.name.clone(),
+        gm_m: cond.gm_m,
+        speed_kn: args.speed_kn,
+        heading_deg: args.heading_deg,
+        sea,
+        duration_s: args.duration_s,
+        dt_s: args.dt_s,
+        natural_roll_period_s: 2.0 * std::f64::consts::PI / model.natural_roll_rad_s,
+        max_roll_deg: amax(&rec.roll_rad).to_degrees(),
+        rms_roll_deg: rms.to_degrees(),
+        max_heave_m: amax(&rec.heave_m),
+        max_pitch_deg: amax(&rec.pitch_rad).to_degrees(),
+        capsized_at_s: rec.capsized_at_s,
+        model_build_s: build_s,
+        run_s,
+        real_time_factor: simulated / run_s.max(1e-9),
+        warnings: model.warnings.clone(),
+    };
+    if let Some(path) = &args.csv {
+        write_csv(path, &rec)?;
+    }
+    let mut written = Vec::new();
+    if let Some(dir) = &args.plot {
+        let fig = RecordFigure {
+            title: format!("{} — {}", summary.ship, summary.condition),
+            subtitle: format!(
+                "{}, {} kn, β {}°",
+                summary.sea, args.speed_kn, args.heading_deg
+            ),
+            rec: &rec,
+        };
+        written = plots::save(&fig, dir, "simulation")?;
+    }
+    out.emit(&summary, || {
+        println!("Time-domain simulation (NR 667 Sec 1 [3.1], App 2 [3.2.3])");
+        println!(
+            "  {} — {} (GM {:.2} m), {} kn, β {}°",
+            summary.ship, summary.condition, summary.gm_m, args.speed_kn, args.heading_deg
+        );
+        println!("  sea: {}", summary.sea);
+        println!(
+            "  natural roll period {:.2} s; record {} s at Δt {} s",
+            summary.natural_roll_period_s, args.duration_s, args.dt_s
+        );
+        println!(
+            "  roll: max {:.2}°, rms {:.2}°   heave max {:.2} m   pitch max {:.2}°",
+            summary.max_roll_deg, summary.rms_roll_deg, summary.max_heave_m, summary.max_pitch_deg
+        );
+        if let Some(t) = summary.capsized_at_s {
+            println!("  heel beyond 70° at t = {t:.1} s: run stopped");
+        }
+        println!(
+            "  model built in {:.2} s; run {:.2} s ({:.0}× real time)",
+            build_s, run_s, summary.real_time_factor
+        );
+        for w in &summary.warnings {
+            println!("  warning: {w}");
+        }
+        if let Some(p) = &args.csv {
+            println!("  record: {}", p.display());
+        }
+        for p in &written {
+            println!("  figure: {}", p.display());
+        }
+    })
+}
+
+fn write_csv(path: &std::path::Path, rec: &Record) -> anyhow::Result<()> {
+    let f = std::fs::File::create(path)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    writeln!(w, "t_s,heave_m,roll_deg,pitch_deg")?;
+    for i in 0..rec.roll_rad.len() {
+        writeln!(
+            w,
+            "{:.3},{:.5},{:.5},{:.5}",
+            i as f64 * rec.dt_s,
+            rec.heave_m[i],
+            rec.roll_rad[i].to_degrees(),
+            rec.pitch_rad[i].to_degrees()
+        )?;
+    }
+    Ok(())
+}
+
+/// Roll, pitch (deg) and heave (m) against time.
+struct RecordFigure<'a> {
+    title: String,
+    subtitle: String,
+    rec: &'a Record,
+}
+
+impl Figure for RecordFigure<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1200, 800)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let (top, bottom) = root.split_vertically(400);
+        let r = self.rec;
+        let t = |i: usize| i as f64 * r.dt_s;
+        let tr = 0.0..(r.roll_rad.len().max(2) as f64 * r.dt_s);
+        let deg = |v: &[f64]| v.iter().map(|x| x.to_degrees()).collect::<Vec<_>>();
+        let (roll, pitch) = (deg(&r.roll_rad), deg(&r.pitch_rad));
+        let yr = padded_range(roll.iter().chain(&pitch).copied(), 0.1, 1.0);
+        let mut c = xy_chart(
+            &top,
+            &format!("{}: roll and pitch", self.title),
+            "t (s)",
+            "angle (deg)",
+            tr.clone(),
+            yr,
+        )?;
+        let blue = RGBColor(31, 119, 180);
+        let red = RGBColor(214, 39, 40);
+        c.draw_series(LineSeries::new(
+            roll.iter().enumerate().map(|(i, v)| (t(i), *v)),
+            blue.stroke_width(1),
+        ))?
+        .label("roll (starboard down +)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], blue.stroke_width(2)));
+        c.draw_series(LineSeries::new(
+            pitch.iter().enumerate().map(|(i, v)| (t(i), *v)),
+            red.stroke_width(1),
+        ))?
+        .label("pitch (bow down +)")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], red.stroke_width(2)));
+        legend(&mut c, SeriesLabelPosition::UpperRight)?;
+        let yr = padded_range(r.heave_m.iter().copied(), 0.1, 0.1);
+        let green = RGBColor(44, 160, 44);
+        let mut c = xy_chart(&bottom, &self.subtitle, "t (s)", "heave of G (m)", tr, yr)?;
+        c.draw_series(LineSeries::new(
+            r.heave_m.iter().enumerate().map(|(i, v)| (t(i), *v)),
+            green.stroke_width(1),
+        ))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,126 @@
+//! The wave input of one realization for the time-domain model: at every station the elevation,
+//! its slopes and the mean vertical gradient of the dynamic head (what the restoring model takes,
+//! Sec 1 [3.1.2]), plus the three linear diffraction forces (App 2 [3.2.3]). All are linear in
+//! the wave amplitudes, so they are synthesised once for **unit Hs** per (Tz, β, V, seed) by
+//! [`KinematicsSynth::from_transfer`] and scaled by Hs in the solver: one synthesis serves every
+//! Hs and every loading condition of the same draft (performance budget: "what a fast code
+//! reuses").
+//!
+//! Samples are at half steps (t = j·Δt/2) so that the RK4 stages find their inputs without
+//! interpolation.
+
+use super::TimeDomainError;
+use super::model::MotionModel;
+use super::restoring::StationWave;
+use crate::waves::{EncounterField, KinematicsBlock, KinematicsSynth};
+use nalgebra::Complex;
+
+/// Rows per station: η, ∂η/∂y, ∂η/∂x, mean ∂h/∂z.
+const PER_STATION: usize = 4;
+
+/// Streaming wave input (unit Hs) at half steps of Δt.
+#[derive(Debug, Clone)]
+pub struct WaveInput {
+    synth: KinematicsSynth,
+    block: KinematicsBlock,
+    n_stations: usize,
+    /// The time step of the solver, s (samples every Δt/2).
+    pub dt_s: f64,
+}
+
+impl WaveInput {
+    /// Prepares the input of `field` for stations at body x `stations_x_m` with calm-water keel
+    /// depths `station_drafts_m` (for the Smith factor (1 − e^{−kT})/T), and the diffraction of
+    /// `model`, for a solver step `dt_s`.
+    pub fn new(
+        field: &EncounterField,
+        model: &MotionModel,
+        stations_x_m: &[f64],
+        station_drafts_m: &[f64],
+        dt_s: f64,
+    ) -> Result<WaveInput, TimeDomainError> {
+        let n = stations_x_m.len();
+        if n == 0 || station_drafts_m.len() != n {
+            return Err(TimeDomainError::Input(format!(
+                "wave input: {n} stations and {} drafts",
+                station_drafts_m.len()
+            )));
+        }
+        let xg = model.cog_m[0];
+        // Diffraction per component, once (conjugated into the e^{−iωe t} convention, phase
+        // moved from G to the body origin).
+        let diff: Vec<[Complex<f64>; 3]> = field
+            .components
+            .iter()
+            .map(|c| {
+                let mu = c.ky.atan2(c.kx);
+                let shift = Complex::from_polar(1.0, c.kx * xg);
+                model.diffraction(c.omega, mu).map(|x| x.conj() * shift)
+            })
+            .collect();
+        let rows = PER_STATION * n + 3;
+        let synth = KinematicsSynth::from_transfer(field, rows, 0.5 * dt_s, 0.0, |r, i, c| {
+            if r >= PER_STATION * n {
+                return diff[i][r - PER_STATION * n];
+            }
+            let s = r / PER_STATION;
+            let phase = Complex::from_polar(1.0, c.kx * stations_x_m[s]);
+            match r % PER_STATION {
+                0 => phase,
+                1 => phase * Complex::new(0.0, c.ky),
+                2 => phase * Complex::new(0.0, c.kx),
+                _ => {
+                    let t = station_drafts_m[s];
+                    let f = if t > 1e-3 {
+                        (1.0 - (-c.k * t).exp()) / t
+                    } else {
+                        c.k
+                    };
+                    phase * f
+                }
+            }
+        })?;
+        Ok(WaveInput {
+            synth,
+            block: KinematicsBlock::default(),
+            n_stations: n,
+            dt_s,
+        })
+    }
+
+    /// Number of stations.
+    pub fn n_stations(&self) -> usize {
+        self.n_stations
+    }
+
+    /// Restarts the stream at t = 0.
+    pub fn rewind(&mut self) {
+        self.synth.seek(0);
+        self.block = KinematicsBlock::default();
+    }
+
+    /// The unit-Hs input at half step `j` (t = j·Δt/2) into `waves` (one per station) and the
+    /// diffraction forces `[heave N, roll N·m, pitch N·m]` per m of Hs. `j` must not decrease
+    /// between calls (streaming); after [`rewind`](Self::rewind) it starts again from 0.
+    pub fn sample(&mut self, j: u64, waves: &mut [StationWave], diffraction: &mut [f64; 3]) {
+        let inside = |b: &KinematicsBlock| {
+            b.n_steps > 0 && j >= b.first_step && j < b.first_step + b.n_steps as u64
+        };
+        if !inside(&self.block) {
+            self.synth.seek(j);
+            self.synth.next_block(&mut self.block);
+        }
+        let row = self.block.step((j - self.block.first_step) as usize);
+        for (s, w) in waves.iter_mut().enumerate().take(self.n_stations) {
+            let r = &row[PER_STATION * s..PER_STATION * (s + 1)];
+            *w = StationWave {
+                eta_m: r[0],
+                deta_dy: r[1],
+                deta_dx: r[2],
+                dhead_dz: r[3],
+            };
+        }
+        let d = &row[PER_STATION * self.n_stations..];
+        diffraction.copy_from_slice(&d[..3]);
+    }
+}

@@ -1,0 +1,327 @@
+//! The equations of motion in heave, roll and pitch (NR 667 Sec 1 [3.1.1], App 2 [3.2.3]) and
+//! everything in them that does not depend on the sea state: mass and inertia, infinite-frequency
+//! added mass, the radiation memory as state-space filters, the forward-speed terms, the viscous
+//! roll damping and the sectional solutions the linear diffraction is built from.
+//!
+//! ## Equations (Cummins, about G; heave ζ up, roll φ starboard down, pitch θ bow down)
+//!
+//! ```text
+//! (M + A∞)·ẍ = F_FK+hs(x, t) − W + F_D(t) − Σⱼ ∫K_ij(t−τ)ẋⱼ(τ)dτ + F_U − B_v(φ̇)
+//! ```
+//!
+//! * F_FK+hs: Froude-Krylov and hydrostatic pressure on the instantaneous wetted hull
+//!   ([`super::restoring`], Sec 1 [3.1.2]); W the weight at G.
+//! * F_D: linear diffraction (strip theory, STF), synthesised per wave component.
+//! * K_ij: zero-speed retardation functions of B_ij(ω) ([`crate::hydrodynamics::retardation`]),
+//!   as state-space filters ([`crate::hydrodynamics::state_space`]): the cost per step does not
+//!   grow with the memory length (App 2 [3.2.3]).
+//! * F_U: the Salvesen-Tuck-Faltinsen speed terms of heave-pitch to first order in U, written in
+//!   the time domain with the heave kernel (see [`MotionModel::speed_ms`]): in F₃,
+//!   −U·(K₃₃∗θ) − U·A₃₃∞·θ̇; in F₅, +U·(K₃₃∗ζ) + U·A₃₃∞·ζ̇ + U²·A₃₃∞·θ. The U²/ωe² part of
+//!   B₅₅ and the frequency-dependent part of the U²/ωe² term of A₅₅ are left out (they have no
+//!   causal kernel); their effect on the pitch RAO is measured in the tests.
+//! * B_v: viscous roll damping, linear + quadratic (Sec 1 [3.2.5]), the wave part being in K₄₄
+//!   already (not counted twice, App 2 [3.3.3]).
+
+use super::TimeDomainError;
+use crate::damping::LinearQuadratic;
+use crate::hydrodynamics::rao::{self, HydroSource, MassProperties, Waterplane};
+use crate::hydrodynamics::retardation::KernelOptions;
+use crate::hydrodynamics::sectional::{Frequency, SectionSolution};
+use crate::hydrodynamics::state_space::{FitOptions, MemoryReport, StateSpace};
+use crate::hydrodynamics::strip::{StripModel, StripOptions};
+use crate::hydrodynamics::{Dof, RadiationCoefficients};
+use crate::ship::{Condition, Ship};
+use nalgebra::{DVector, Matrix3};
+
+/// The DOFs of the time-domain model, in the order of its vectors and matrices.
+pub const DOFS: [Dof; 3] = [Dof::Heave, Dof::Roll, Dof::Pitch];
+
+/// How the viscous roll damping is taken.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RollDampingChoice {
+    /// The ship file's `[roll_damping]` (coefficients, decay fit or Ikeda), evaluated at the
+    /// natural roll frequency and this roll amplitude (rad), wave part removed.
+    Ship {
+        /// Roll amplitude for amplitude-dependent parts, rad.
+        amplitude_rad: f64,
+    },
+    /// Viscous coefficients given directly (on top of the computed wave damping).
+    Given(LinearQuadratic),
+}
+
+/// Options of the model build.
+#[derive(Debug, Clone)]
+pub struct ModelOptions {
+    /// Strip-theory options (radiation, diffraction).
+    pub strips: StripOptions,
+    /// Encounter frequencies of the radiation coefficients the kernels come from: (lowest,
+    /// highest, count), rad/s.
+    pub radiation_omegas: (f64, f64, usize),
+    /// State-space fit options.
+    pub fit: FitOptions,
+    /// Encounter frequencies at which the sectional problems are solved for the diffraction
+    /// (interpolated between): (lowest, highest, count), rad/s.
+    pub diffraction_omegas: (f64, f64, usize),
+    /// Viscous roll damping.
+    pub roll_damping: RollDampingChoice,
+}
+
+impl Default for ModelOptions {
+    fn default() -> Self {
+        ModelOptions {
+            strips: StripOptions::default(),
+            radiation_omegas: (0.1, 3.0, 60),
+            fit: FitOptions::default(),
+            diffraction_omegas: (0.05, 3.0, 60),
+            roll_damping: RollDampingChoice::Ship {
+                amplitude_rad: 10f64.to_radians(),
+            },
+        }
+    }
+}
+
+/// One radiation filter: force DOF `row` from the velocity of DOF `col` (indices into
+/// [`DOFS`]), continuous state space x' = A·x + B·u, μ = C·x.
+#[derive(Debug, Clone)]
+pub struct RadiationFilter {
+    /// Force DOF index.
+    pub row: usize,
+    /// Motion DOF index.
+    pub col: usize,
+    /// The fitted model.
+    pub model: StateSpace,
+    /// L2 impulse-response error of the fit.
+    pub impulse_error: f64,
+    /// Cᵀ·A⁻¹ (the output that gives ∫K(t−τ)·x(τ)dτ from the same state when the input is
+    /// the velocity ẋ; exact because the fit has K(0) = 0). Used by the speed terms.
+    pub c_ainv: DVector<f64>,
+}
+
+/// Everything of the time-domain model that does not depend on the sea state, for one loading
+/// condition and one speed.
+#[derive(Debug, Clone)]
+pub struct MotionModel {
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Roll and pitch moments of inertia about G, kg·m².
+    pub inertia_kg_m2: [f64; 2],
+    /// Centre of gravity (body frame), m.
+    pub cog_m: [f64; 3],
+    /// Infinite-frequency added mass over [`DOFS`] about G.
+    pub added_mass_inf: Matrix3<f64>,
+    /// (M + A∞)⁻¹.
+    pub mass_inv: Matrix3<f64>,
+    /// Radiation filters (K33, K35, K53, K55, K44 where significant).
+    pub filters: Vec<RadiationFilter>,
+    /// Forward speed, m/s.
+    pub speed_ms: f64,
+    /// Viscous roll damping (wave part excluded).
+    pub roll_damping: LinearQuadratic,
+    /// Linear restoring of the condition about G (heave, roll, pitch), for checks.
+    pub restoring_linear: Matrix3<f64>,
+    /// Natural roll frequency with added inertia, rad/s.
+    pub natural_roll_rad_s: f64,
+    /// The strip model (diffraction, checks).
+    pub strips: StripModel,
+    /// Encounter frequencies of `section_solutions`, rad/s, increasing.
+    pub diffraction_omegas: Vec<f64>,
+    /// The strips' 2-D solutions at each of `diffraction_omegas`.
+    pub section_solutions: Vec<Vec<SectionSolution>>,
+    /// The radiation coefficients the kernels were computed from (zero speed).
+    pub radiation: RadiationCoefficients,
+    /// Warnings collected on the way (damping range of validity, fits above target…).
+    pub warnings: Vec<String>,
+}
+
+fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
+    if n < 2 {
+        return vec![lo];
+    }
+    (0..n)
+        .map(|i| lo + (hi - lo) * i as f64 / (n - 1) as f64)
+        .collect()
+}
+
+impl MotionModel {
+    /// Builds the model of `cond` of `ship` at `speed_ms` (m/s).
+    pub fn build(
+        ship: &Ship,
+        cond: &Condition,
+        speed_ms: f64,
+        opts: &ModelOptions,
+    ) -> Result<MotionModel, TimeDomainError> {
+        if !(speed_ms.is_finite() && (0.0..=30.0).contains(&speed_ms)) {
+            return Err(TimeDomainError::Input(format!(
+                "speed must be 0–30 m/s, got {speed_ms}"
+            )));
+        }
+        let strips = StripModel::for_condition(ship, cond, opts.strips)?;
+        let mp = MassProperties::of_condition(cond);
+        let wp = Waterplane::of_strips(&strips);
+        let (lo, hi, n) = opts.radiation_omegas;
+        if !(lo > 0.0 && hi > lo && n >= 10) {
+            return Err(TimeDomainError::Input(format!(
+                "radiation frequencies ({lo}, {hi}, {n}): need 0 < lowest < highest and ≥ 10"
+            )));
+        }
+        let omegas = linspace(lo, hi, n);
+        let radiation = strips.radiation_coefficients(&omegas, 0.0, &DOFS)?;
+        let kopts = KernelOptions::for_frequencies(&omegas);
+        let report = MemoryReport::compute(&radiation, &kopts, &opts.fit)?;
+        let mut warnings = Vec::new();
+        let mut filters = Vec::new();
+        for pm in &report.models {
+            let (Some(row), Some(col)) = (
+                DOFS.iter().position(|d| *d == pm.row),
+                DOFS.iter().position(|d| *d == pm.col),
+            ) else {
+                continue;
+            };
+            if !pm.fit.target_met {
+                warnings.push(format!(
+                    "K{:?}{:?}: state-space fit {:.2} % above its target",
+                    pm.row,
+                    pm.col,
+                    100.0 * pm.fit.impulse_error
+                ));
+            }
+            let m = pm.fit.model.clone();
+            let ainv = m.a.clone().try_inverse().ok_or_else(|| {
+                TimeDomainError::Input(format!("K{:?}{:?}: singular state matrix", pm.row, pm.col))
+            })?;
+            let c_ainv = ainv.transpose() * &m.c;
+            filters.push(RadiationFilter {
+                row,
+                col,
+                model: m,
+                impulse_error: pm.fit.impulse_error,
+                c_ainv,
+            });
+        }
+        let a_inf = Matrix3::from_fn(|i, j| radiation.added_mass_inf[(i, j)]);
+        let mass = cond.displacement_t * 1000.0;
+        let inertia = [mass * cond.kxx_m.powi(2), mass * cond.kyy_m.powi(2)];
+        let m_rb = Matrix3::new(mass, 0.0, 0.0, 0.0, inertia[0], 0.0, 0.0, 0.0, inertia[1]);
+        let mass_inv = (m_rb + a_inf)
+            .try_inverse()
+            .ok_or_else(|| TimeDomainError::Input("singular mass matrix".into()))?;
+        let c = rao::restoring_from(&wp, &mp, &DOFS);
+        let restoring_linear = Matrix3::from_fn(|i, j| c[(i, j)]);
+        let nat = rao::natural_frequencies(&strips, &mp, &wp)?;
+        let roll_damping = match &opts.roll_damping {
+            RollDampingChoice::Given(lq) => *lq,
+            RollDampingChoice::Ship { amplitude_rad } => {
+                let d = rao::ship_roll_damping(
+                    ship,
+                    cond,
+                    &strips as &dyn HydroSource,
+                    &nat,
+                    crate::units::ms_to_kn(speed_ms),
+                    *amplitude_rad,
+                )?;
+                warnings.extend(d.warnings.iter().cloned());
+                match d.model {
+                    rao::RollDamping::Viscous {
+                        b1_nms, b2_nms2, ..
+                    } => LinearQuadratic { b1_nms, b2_nms2 },
+                    _ => {
+                        return Err(TimeDomainError::Input(
+                            "ship roll damping did not give viscous coefficients".into(),
+                        ));
+                    }
+                }
+            }
+        };
+        let (dlo, dhi, dn) = opts.diffraction_omegas;
+        if !(dlo > 0.0 && dhi > dlo && dn >= 2) {
+            return Err(TimeDomainError::Input(format!(
+                "diffraction frequencies ({dlo}, {dhi}, {dn}): need 0 < lowest < highest and ≥ 2"
+            )));
+        }
+        let diffraction_omegas = linspace(dlo, dhi, dn);
+        let section_solutions = diffraction_omegas
+            .iter()
+            .map(|&w| strips.solve_sections(Frequency::Finite(w)))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(MotionModel {
+            mass_kg: mass,
+            inertia_kg_m2: inertia,
+            cog_m: cond.cog_m(),
+            added_mass_inf: a_inf,
+            mass_inv,
+            filters,
+            speed_ms,
+            roll_damping,
+            restoring_linear,
+            natural_roll_rad_s: nat.roll_rad_s,
+            strips,
+            diffraction_omegas,
+            section_solutions,
+            radiation,
+            warnings,
+        })
+    }
+
+    /// Total number of radiation states.
+    pub fn radiation_states(&self) -> usize {
+        self.filters.iter().map(|f| f.model.order()).sum::<usize>() + self.speed_filter_order()
+    }
+
+    /// The heave-heave filter, if any (the speed terms use it).
+    pub fn k33(&self) -> Option<&RadiationFilter> {
+        self.filters.iter().find(|f| f.row == 0 && f.col == 0)
+    }
+
+    fn speed_filter_order(&self) -> usize {
+        if self.speed_ms > 0.0 {
+            self.k33().map(|f| f.model.order()).unwrap_or(0)
+        } else {
+            0
+        }
+    }
+
+    /// Largest |pole| of the radiation filters, 1/s (sets the explicit step limit).
+    pub fn fastest_pole(&self) -> f64 {
+        self.filters
+            .iter()
+            .flat_map(|f| f.model.poles())
+            .map(|p| p.norm())
+            .fold(0.0, f64::max)
+    }
+
+    /// Linear diffraction force per unit wave amplitude (heave N/m, roll and pitch N·m/m about
+    /// G; the e^{iωe t} convention of [`crate::hydrodynamics::excitation`], phase at G) for a
+    /// wave of frequency `omega` travelling at `mu_rad` from the bow direction (0 following),
+    /// interpolated linearly in encounter frequency between the solved grid. Zero outside the
+    /// grid (following seas with ωe below its lowest value; very short waves above it).
+    pub fn diffraction(&self, omega: f64, mu_rad: f64) -> [nalgebra::Complex<f64>; 3] {
+        use crate::hydrodynamics::excitation::{encounter_frequency, excitation};
+        let zero = [nalgebra::Complex::new(0.0, 0.0); 3];
+        let we = encounter_frequency(omega, self.speed_ms, mu_rad);
+        let g = &self.diffraction_omegas;
+        let (Some(&first), Some(&last)) = (g.first(), g.last()) else {
+            return zero;
+        };
+        if !(we >= first && we <= last) {
+            return zero;
+        }
+        let j = g.partition_point(|&w| w <= we).clamp(1, g.len() - 1);
+        let t = (we - g[j - 1]) / (g[j] - g[j - 1]);
+        let mut out = zero;
+        for (k, wt) in [(j - 1, 1.0 - t), (j, t)] {
+            let ex = excitation(
+                &self.strips,
+                &self.section_solutions[k],
+                omega,
+                g[k],
+                mu_rad,
+                self.speed_ms,
+            );
+            for (o, d) in out.iter_mut().zip(DOFS) {
+                *o += ex.diffraction[d as usize] * wt;
+            }
+        }
+        out
+    }
+}
