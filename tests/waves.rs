@@ -923,3 +923,43 @@ fn realization_components_are_pinned_bit_for_bit() {
     assert_eq!(h, GOLDEN);
 }
 const GOLDEN: u64 = 0x0ec3_cffd_64b4_0823;
+
+/// `KinematicsSynth::from_transfer` with the transfer functions of the elevation and its
+/// slopes reproduces the exact evaluation of the field (independent closed-form sum) at the
+/// same points: the time-domain solver's station input rests on it.
+#[test]
+fn synthesis_from_transfer_functions_matches_exact_evaluation() {
+    use nalgebra::Complex;
+    use paroll::waves::{KinematicsBlock, KinematicsSynth};
+    let spec = WaveSpec::nr667(9.5).unwrap();
+    let real = Realization::generate(&spec, 11, 2).unwrap();
+    let f = EncounterField::new(&real, 2.6, kn_to_ms(10.0)).unwrap();
+    let (x, dt) = (87.0, 0.1);
+    let mut s = KinematicsSynth::from_transfer(&f, 3, dt, 0.0, |r, _, c| {
+        let p = Complex::from_polar(1.0, c.kx * x);
+        match r {
+            0 => p,
+            1 => p * Complex::new(0.0, c.ky),
+            _ => p * Complex::new(0.0, c.kx),
+        }
+    })
+    .unwrap();
+    assert_eq!(s.row(Quantity::Elevation, 0), None, "rows are the caller's");
+    let mut b = KinematicsBlock::default();
+    let mut worst: f64 = 0.0;
+    for blk in 0..4 {
+        s.next_block(&mut b);
+        for j in 0..b.n_steps {
+            let t = (blk * b.n_steps + j) as f64 * dt;
+            let v = b.step(j);
+            let eps = 1e-5;
+            let ey = (f.elevation(x, eps, t) - f.elevation(x, -eps, t)) / (2.0 * eps);
+            let ex = (f.elevation(x + eps, 0.0, t) - f.elevation(x - eps, 0.0, t)) / (2.0 * eps);
+            worst = worst
+                .max((v[0] - f.elevation(x, 0.0, t)).abs())
+                .max((v[1] - ey).abs())
+                .max((v[2] - ex).abs());
+        }
+    }
+    assert!(worst < 1e-7, "from_transfer vs exact: {worst}");
+}

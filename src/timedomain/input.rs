@@ -24,6 +24,7 @@ pub struct WaveInput {
     synth: KinematicsSynth,
     block: KinematicsBlock,
     n_stations: usize,
+    smith: bool,
     /// The time step of the solver, s (samples every Δt/2).
     pub dt_s: f64,
 }
@@ -84,8 +85,17 @@ impl WaveInput {
             synth,
             block: KinematicsBlock::default(),
             n_stations: n,
+            smith: true,
             dt_s,
         })
+    }
+
+    /// Drops the decay of the dynamic pressure with depth (the Smith effect): the pressure is
+    /// then ρg(η − z) everywhere, the "hydrostatic wave" of quasi-static GZ-on-wave
+    /// calculations (used to compare with them).
+    pub fn hydrostatic_only(mut self) -> Self {
+        self.smith = false;
+        self
     }
 
     /// Number of stations.
@@ -117,7 +127,7 @@ impl WaveInput {
                 eta_m: r[0],
                 deta_dy: r[1],
                 deta_dx: r[2],
-                dhead_dz: r[3],
+                dhead_dz: if self.smith { r[3] } else { 0.0 },
             };
         }
         let d = &row[PER_STATION * self.n_stations..];
