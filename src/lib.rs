@@ -35,6 +35,7 @@
 //! SI units inside (m, s, rad, kg, N); names carry the unit where it is not SI or is ambiguous
 //! (`speed_kn`, `heading_deg`, `displacement_t`).
 
+pub mod assessment;
 pub mod cli;
 pub mod damping;
 pub mod geometry;

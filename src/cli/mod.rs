@@ -10,6 +10,7 @@ pub mod gz;
 pub mod hull;
 pub mod hydrostatics;
 pub mod loading;
+pub mod polar;
 pub mod rao;
 pub mod seastates;
 pub mod simulate;
@@ -78,6 +79,9 @@ pub enum Command {
     /// One non-linear time-domain simulation of heave, roll and pitch (Sec 1 [3.1]) in an
     /// NR 667 sea or a regular wave: roll statistics, record (CSV) and figure.
     Simulate(simulate::SimulateArgs),
+    /// The NR 667 polar plot of one condition in one sea state (Sec 1 [4.2]): simulations over
+    /// headings and speeds, θsh per cell against θPR/γPR.
+    Polar(polar::PolarArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -116,6 +120,7 @@ pub fn main() -> ExitCode {
         Command::Gz(a) => gz::run(a, &out),
         Command::DecayFit(a) => decay_fit::run(a, &out),
         Command::Simulate(a) => simulate::run(a, &out),
+        Command::Polar(a) => polar::run(a, &out),
         Command::Damping(a) => damping::run(a, &out),
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),

@@ -2,6 +2,7 @@
 //! (`assets/fonts`, Bitstream Vera licence), registered with plotters' `ab_glyph` backend, so
 //! pictures do not depend on the fonts of the machine.
 
+pub mod polar;
 pub mod rule_figures;
 
 use plotters::coord::Shift;

@@ -1,0 +1,230 @@
+//! `paroll polar`: the NR 667 polar plot of one loading condition in one sea state
+//! (Sec 1 [4.2]): time-domain simulations over headings and speeds (Sec 1 [3.2.2]–[3.2.3]),
+//! `--realizations` one-hour records per cell (Sec 1 [3.3]), θsh = median of the maxima,
+//! coloured by the criterion θsh < θPR/γPR (Sec 1 [4.1]).
+
+use super::Output;
+use super::gz::pick_condition;
+use crate::assessment::{self, AssessmentOptions};
+use crate::plots::{self, polar::PolarPlot};
+use crate::rules::criterion::roll_criterion;
+use crate::ship::Ship;
+use crate::waves::PM_TP_OVER_TZ;
+use clap::Args;
+use std::path::PathBuf;
+
+/// Arguments of `paroll polar`.
+#[derive(Debug, Args)]
+pub struct PolarArgs {
+    /// Ship definition file (TOML).
+    #[arg(long)]
+    pub ship: PathBuf,
+    /// Loading condition: its name or its 1-based index in the ship file (default: the first).
+    #[arg(long)]
+    pub condition: Option<String>,
+    /// Significant wave height Hs, m.
+    #[arg(long = "hs-m")]
+    pub hs_m: f64,
+    /// Mean zero up-crossing period Tz, s.
+    #[arg(long = "tz-s", conflicts_with = "tp_s")]
+    pub tz_s: Option<f64>,
+    /// Peak (modal) period Tp, s, instead of Tz (PM: Tz = Tp/1.4077), as App 3 gives.
+    #[arg(long = "tp-s")]
+    pub tp_s: Option<f64>,
+    /// Realizations per cell (NR 667 Sec 1 [3.3.1]: at least 20).
+    #[arg(long, default_value_t = 20)]
+    pub realizations: u32,
+    /// Record length, s (Sec 1 [3.3.2]: at least 3600).
+    #[arg(long = "duration-s", default_value_t = 3600.0)]
+    pub duration_s: f64,
+    /// Heading step, deg (Sec 1 [3.2.2]: at most 15).
+    #[arg(long = "heading-step-deg", default_value_t = 15.0)]
+    pub heading_step_deg: f64,
+    /// Speed step, kn (Sec 1 [3.2.3]: at most 5), from 0 to the service speed.
+    #[arg(long = "speed-step-kn", default_value_t = 5.0)]
+    pub speed_step_kn: f64,
+    /// Highest speed, kn [the ship file's service speed].
+    #[arg(long = "max-speed-kn")]
+    pub max_speed_kn: Option<f64>,
+    /// Base seed of the random phases.
+    #[arg(long, default_value_t = 667)]
+    pub seed: u64,
+    /// Time step, s.
+    #[arg(long = "dt-s", default_value_t = 0.2)]
+    pub dt_s: f64,
+    /// Write the polar plot (SVG and PNG) into this folder.
+    #[arg(long)]
+    pub plot: Option<PathBuf>,
+}
+
+/// Runs `paroll polar`.
+pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
+    let ship = Ship::load(&args.ship)?;
+    let cond = pick_condition(&ship, args.condition.as_deref())?;
+    let tz = match (args.tz_s, args.tp_s) {
+        (Some(t), None) => t,
+        (None, Some(tp)) => tp / PM_TP_OVER_TZ,
+        _ => anyhow::bail!("give the wave period as --tz-s or --tp-s"),
+    };
+    anyhow::ensure!(
+        args.hs_m > 0.0 && args.hs_m <= 25.0,
+        "--hs-m must be in (0, 25] m, got {}",
+        args.hs_m
+    );
+    anyhow::ensure!(
+        args.heading_step_deg > 0.0 && args.heading_step_deg <= 90.0,
+        "--heading-step-deg must be in (0, 90], got {}",
+        args.heading_step_deg
+    );
+    anyhow::ensure!(
+        args.speed_step_kn > 0.0,
+        "--speed-step-kn must be > 0, got {}",
+        args.speed_step_kn
+    );
+    anyhow::ensure!(
+        args.realizations >= 1 && args.realizations <= 1000,
+        "--realizations must be 1–1000, got {}",
+        args.realizations
+    );
+    anyhow::ensure!(
+        args.duration_s > 0.0 && args.duration_s <= 36_000.0,
+        "--duration-s must be in (0, 36000] s, got {}",
+        args.duration_s
+    );
+    let vmax = args
+        .max_speed_kn
+        .unwrap_or(ship.file.particulars.service_speed_kn);
+    anyhow::ensure!(
+        (0.0..=40.0).contains(&vmax),
+        "highest speed must be 0–40 kn, got {vmax}"
+    );
+    let mut warnings = Vec::new();
+    if args.realizations < 20 {
+        warnings.push(format!(
+            "{} realizations per cell: NR 667 Sec 1 [3.3.1] asks for at least 20",
+            args.realizations
+        ));
+    }
+    if args.duration_s < 3600.0 {
+        warnings.push(format!(
+            "{} s records: NR 667 Sec 1 [3.3.2] asks for at least one hour, and θsh is a one-hour maximum",
+            args.duration_s
+        ));
+    }
+    let nh = (180.0 / args.heading_step_deg).round() as usize;
+    let headings: Vec<f64> = (0..=nh)
+        .map(|i| (i as f64 * args.heading_step_deg).min(180.0))
+        .collect();
+    let ns = (vmax / args.speed_step_kn).ceil() as usize;
+    let speeds: Vec<f64> = (0..=ns)
+        .map(|i| (i as f64 * args.speed_step_kn).min(vmax))
+        .collect();
+    let mut opts = AssessmentOptions::nr667(vmax);
+    opts.headings_deg = headings;
+    opts.speeds_kn = speeds;
+    opts.realizations = args.realizations;
+    opts.seed = args.seed;
+    opts.simulation.duration_s = args.duration_s;
+    opts.simulation.dt_s = args.dt_s;
+    let crit = roll_criterion(&ship, &cond);
+    let a = assessment::assess(&ship, &cond, args.hs_m, tz, &opts)?;
+    warnings.extend(a.warnings.iter().cloned());
+    let forbidden = a
+        .cells
+        .iter()
+        .filter(|c| c.theta_sh_deg >= crit.limit_deg)
+        .count();
+    let mut written = Vec::new();
+    if let Some(dir) = &args.plot {
+        let fig = PolarPlot {
+            title: format!(
+                "{} — {} (GM {:.2} m)",
+                ship.file.ship.name, cond.name, cond.gm_m
+            ),
+            subtitle: format!(
+                "Hs {} m, Tz {:.2} s (Tp {:.2} s), {} × {:.0} s per cell — θsh limit θPR/γPR = {:.1}°",
+                args.hs_m,
+                tz,
+                tz * PM_TP_OVER_TZ,
+                args.realizations,
+                args.duration_s,
+                crit.limit_deg
+            ),
+            cells: a.polar_cells(),
+            limit_deg: crit.limit_deg,
+            ship_now: None,
+            label_cells: true,
+        };
+        let stem = format!("polar_hs{:.1}_tz{:.2}", args.hs_m, tz);
+        written = plots::save(&fig, dir, &stem)?;
+    }
+    #[derive(serde::Serialize)]
+    struct Doc<'a> {
+        assessment: &'a assessment::Assessment,
+        limit_deg: f64,
+        theta_pr_deg: f64,
+        forbidden_cells: usize,
+        warnings: &'a [String],
+        figures: &'a [PathBuf],
+    }
+    let doc = Doc {
+        assessment: &a,
+        limit_deg: crit.limit_deg,
+        theta_pr_deg: crit.theta_pr_deg,
+        forbidden_cells: forbidden,
+        warnings: &warnings,
+        figures: &written,
+    };
+    out.emit(&doc, || {
+        println!("Polar plot (NR 667 Sec 1 [4.2]) — {} — {}", ship.file.ship.name, cond.name);
+        println!(
+            "  Hs {} m, Tz {:.2} s (Tp {:.2} s); {} realizations × {:.0} s per cell; GM {:.2} m",
+            args.hs_m,
+            tz,
+            tz * PM_TP_OVER_TZ,
+            args.realizations,
+            args.duration_s,
+            cond.gm_m
+        );
+        println!(
+            "  criterion θsh < θPR/γPR = {:.1}/{:.1} = {:.2}° ({}); * = forbidden",
+            crit.theta_pr_deg, crit.gamma_pr, crit.limit_deg, crit.source
+        );
+        print!("  θsh (deg) {:>7}", "β:");
+        for h in &opts.headings_deg {
+            print!("{h:>6.0}");
+        }
+        println!();
+        for &v in &opts.speeds_kn {
+            print!("  {v:>9.1} kn    ");
+            for h in &opts.headings_deg {
+                if let Some(c) = a
+                    .cells
+                    .iter()
+                    .find(|c| c.speed_kn == v && c.heading_deg == *h)
+                {
+                    let mark = if c.theta_sh_deg >= crit.limit_deg {
+                        '*'
+                    } else {
+                        ' '
+                    };
+                    print!("{:>5.1}{mark}", c.theta_sh_deg);
+                }
+            }
+            println!();
+        }
+        println!(
+            "  {forbidden} of {} cells forbidden; {:.1} simulated hours in {:.1} s ({:.0}× real time)",
+            a.cells.len(),
+            a.simulated_hours,
+            a.wall_s,
+            a.simulated_hours * 3600.0 / a.wall_s.max(1e-9)
+        );
+        for w in &warnings {
+            println!("  warning: {w}");
+        }
+        for p in &written {
+            println!("  figure: {}", p.display());
+        }
+    })
+}

@@ -1,0 +1,247 @@
+//! The NR 667 polar plot (Sec 1 [4.2]): ship speed on the radius (0 to the highest speed),
+//! heading β on the angle, each (speed, heading) cell coloured in **two colours**, criterion of
+//! Sec 1 [4.1] met or not (Sec 1 [4.2.2]).
+//!
+//! Orientation: the ship sails up the page; head seas (β = 180°, waves from ahead) at the top,
+//! following seas (β = 0°) at the bottom, waves from starboard on the right and — by symmetry of
+//! the hull — the mirror image for waves from port on the left. Cells are centred on their
+//! computed speed and heading and reach halfway to the neighbours.
+
+use super::Figure;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// One computed cell of a polar plot.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct PolarCell {
+    /// Ship speed, kn.
+    pub speed_kn: f64,
+    /// Heading β, deg (0 following, 180 head seas).
+    pub heading_deg: f64,
+    /// Maximum roll θsh (one-hour maximum with exceedance 0.5, Sec 1 [3.3.3]), deg.
+    pub roll_deg: f64,
+}
+
+/// A polar plot of one (condition, Hs, wave period) combination.
+#[derive(Debug, Clone)]
+pub struct PolarPlot {
+    /// Title (ship, condition).
+    pub title: String,
+    /// Subtitle (sea state, criterion).
+    pub subtitle: String,
+    /// The cells (any order; speeds and headings on a grid).
+    pub cells: Vec<PolarCell>,
+    /// The limit θPR/γPR, deg: a cell with θsh ≥ limit is forbidden (Sec 1 [4.1.1]).
+    pub limit_deg: f64,
+    /// Where the ship is now (speed kn, heading deg), marked when given.
+    pub ship_now: Option<(f64, f64)>,
+    /// Print θsh in each cell of the starboard half.
+    pub label_cells: bool,
+}
+
+/// Colour of cells that meet the criterion (θsh < θPR/γPR).
+pub const ALLOWED: RGBColor = RGBColor(198, 233, 199);
+/// Colour of cells that do not (forbidden, "black region" of App 3).
+pub const FORBIDDEN: RGBColor = RGBColor(40, 40, 40);
+
+fn half_widths(values: &mut Vec<f64>) -> Vec<(f64, f64)> {
+    values.sort_by(|a, b| a.total_cmp(b));
+    values.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let n = values.len();
+    (0..n)
+        .map(|i| {
+            let lo = if i == 0 {
+                values[0]
+            } else {
+                0.5 * (values[i - 1] + values[i])
+            };
+            let hi = if i + 1 == n {
+                values[n - 1]
+            } else {
+                0.5 * (values[i] + values[i + 1])
+            };
+            (lo, hi)
+        })
+        .collect()
+}
+
+impl PolarPlot {
+    fn grid(&self) -> (Vec<f64>, Vec<(f64, f64)>, Vec<f64>, Vec<(f64, f64)>) {
+        let mut speeds: Vec<f64> = self.cells.iter().map(|c| c.speed_kn).collect();
+        let mut heads: Vec<f64> = self.cells.iter().map(|c| c.heading_deg).collect();
+        let sb = half_widths(&mut speeds);
+        let hb = half_widths(&mut heads);
+        (speeds, sb, heads, hb)
+    }
+
+    /// Highest speed on the radius, kn.
+    pub fn max_speed_kn(&self) -> f64 {
+        self.cells
+            .iter()
+            .map(|c| c.speed_kn)
+            .fold(0.0, f64::max)
+            .max(1.0)
+    }
+}
+
+/// Page position of (speed, heading) on the starboard half (`side` = 1) or port (−1), unit
+/// radius = highest speed.
+fn at(speed: f64, heading_deg: f64, vmax: f64, side: f64) -> (f64, f64) {
+    let b = heading_deg.to_radians();
+    let r = speed / vmax;
+    (side * r * b.sin(), -r * b.cos())
+}
+
+impl Figure for PolarPlot {
+    fn size(&self) -> (u32, u32) {
+        (900, 980)
+    }
+
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+    ) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+        root.fill(&WHITE)?;
+        let (head, body) = root.split_vertically(90);
+        head.draw(&Text::new(
+            self.title.clone(),
+            (20, 14),
+            ("sans-serif", 24).into_font(),
+        ))?;
+        head.draw(&Text::new(
+            self.subtitle.clone(),
+            (20, 50),
+            ("sans-serif", 17).into_font(),
+        ))?;
+        let chart = ChartBuilder::on(&body)
+            .margin(40)
+            .build_cartesian_2d(-1.18f64..1.18f64, -1.18f64..1.18f64)?;
+        let area = chart.plotting_area();
+        let vmax = self.max_speed_kn();
+        let (speeds, sb, heads, hb) = self.grid();
+        let idx = |v: f64, list: &[f64]| list.iter().position(|x| (x - v).abs() < 1e-9);
+        for c in &self.cells {
+            let (Some(i), Some(j)) = (idx(c.speed_kn, &speeds), idx(c.heading_deg, &heads)) else {
+                continue;
+            };
+            let (r0, r1) = sb[i];
+            let (b0, b1) = hb[j];
+            let color = if c.roll_deg >= self.limit_deg {
+                FORBIDDEN
+            } else {
+                ALLOWED
+            };
+            for side in [1.0, -1.0] {
+                let n = 12;
+                let mut poly = Vec::with_capacity(2 * n + 2);
+                for k in 0..=n {
+                    let b = b0 + (b1 - b0) * k as f64 / n as f64;
+                    poly.push(at(r1, b, vmax, side));
+                }
+                for k in (0..=n).rev() {
+                    let b = b0 + (b1 - b0) * k as f64 / n as f64;
+                    poly.push(at(r0, b, vmax, side));
+                }
+                area.draw(&Polygon::new(poly, color.filled()))?;
+            }
+        }
+        // Grid: speed circles, heading rays, labels.
+        let grey = RGBColor(120, 120, 120);
+        for &v in &speeds {
+            if v <= 0.0 {
+                continue;
+            }
+            let pts: Vec<(f64, f64)> = (0..=180)
+                .map(|k| {
+                    let a = (k as f64 * 2.0).to_radians();
+                    (v / vmax * a.cos(), v / vmax * a.sin())
+                })
+                .collect();
+            area.draw(&PathElement::new(pts, grey.stroke_width(1)))?;
+            let (x, y) = at(v, 180.0, vmax, 1.0);
+            area.draw(&Text::new(
+                format!("{v:.0} kn"),
+                (x - 0.12, y + 0.045),
+                ("sans-serif", 14).into_font().color(&RGBColor(30, 30, 200)),
+            ))?;
+        }
+        for b in (0..=180).step_by(30) {
+            for side in [1.0, -1.0] {
+                area.draw(&PathElement::new(
+                    vec![(0.0, 0.0), at(vmax, b as f64, vmax, side)],
+                    grey.stroke_width(1),
+                ))?;
+            }
+            let (x, y) = at(1.09 * vmax, b as f64, vmax, 1.0);
+            area.draw(&Text::new(
+                format!("{b}°"),
+                (x - 0.03, y + 0.02),
+                ("sans-serif", 15).into_font(),
+            ))?;
+        }
+        area.draw(&Text::new(
+            "head seas (β 180°)",
+            (-0.16, 1.16),
+            ("sans-serif", 15).into_font(),
+        ))?;
+        area.draw(&Text::new(
+            "following seas (β 0°)",
+            (-0.18, -1.10),
+            ("sans-serif", 15).into_font(),
+        ))?;
+        area.draw(&Text::new(
+            "waves from starboard →",
+            (0.55, -0.02 - 1.08),
+            ("sans-serif", 13).into_font(),
+        ))?;
+        area.draw(&Text::new(
+            "← waves from port",
+            (-1.12, -1.08),
+            ("sans-serif", 13).into_font(),
+        ))?;
+        if self.label_cells {
+            for c in &self.cells {
+                if c.speed_kn <= 0.0 {
+                    continue;
+                }
+                let (x, y) = at(c.speed_kn, c.heading_deg, vmax, 1.0);
+                let col = if c.roll_deg >= self.limit_deg {
+                    WHITE
+                } else {
+                    BLACK
+                };
+                area.draw(&Text::new(
+                    format!("{:.0}", c.roll_deg),
+                    (x - 0.02, y + 0.015),
+                    ("sans-serif", 11).into_font().color(&col),
+                ))?;
+            }
+        }
+        if let Some((v, b)) = self.ship_now {
+            let p = at(v, b.clamp(0.0, 180.0), vmax, 1.0);
+            area.draw(&Circle::new(p, 9, RGBColor(230, 120, 0).filled()))?;
+            area.draw(&Circle::new(p, 9, BLACK.stroke_width(2)))?;
+        }
+        // Legend.
+        let lx = -1.15;
+        area.draw(&Rectangle::new(
+            [(lx, 1.13), (lx + 0.06, 1.08)],
+            ALLOWED.filled(),
+        ))?;
+        area.draw(&Text::new(
+            format!("θsh < {:.1}°", self.limit_deg),
+            (lx + 0.08, 1.125),
+            ("sans-serif", 14).into_font(),
+        ))?;
+        area.draw(&Rectangle::new(
+            [(lx, 1.05), (lx + 0.06, 1.0)],
+            FORBIDDEN.filled(),
+        ))?;
+        area.draw(&Text::new(
+            "forbidden",
+            (lx + 0.08, 1.045),
+            ("sans-serif", 14).into_font(),
+        ))?;
+        Ok(())
+    }
+}
