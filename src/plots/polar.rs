@@ -65,13 +65,16 @@ fn half_widths(values: &mut Vec<f64>) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Sorted distinct values of one axis and the (low, high) extent of each one's cell.
+type Axis = (Vec<f64>, Vec<(f64, f64)>);
+
 impl PolarPlot {
-    fn grid(&self) -> (Vec<f64>, Vec<(f64, f64)>, Vec<f64>, Vec<(f64, f64)>) {
+    fn grid(&self) -> (Axis, Axis) {
         let mut speeds: Vec<f64> = self.cells.iter().map(|c| c.speed_kn).collect();
         let mut heads: Vec<f64> = self.cells.iter().map(|c| c.heading_deg).collect();
         let sb = half_widths(&mut speeds);
         let hb = half_widths(&mut heads);
-        (speeds, sb, heads, hb)
+        ((speeds, sb), (heads, hb))
     }
 
     /// Highest speed on the radius, kn.
@@ -118,7 +121,7 @@ impl Figure for PolarPlot {
             .build_cartesian_2d(-1.18f64..1.18f64, -1.18f64..1.18f64)?;
         let area = chart.plotting_area();
         let vmax = self.max_speed_kn();
-        let (speeds, sb, heads, hb) = self.grid();
+        let ((speeds, sb), (heads, hb)) = self.grid();
         let idx = |v: f64, list: &[f64]| list.iter().position(|x| (x - v).abs() < 1e-9);
         for c in &self.cells {
             let (Some(i), Some(j)) = (idx(c.speed_kn, &speeds), idx(c.heading_deg, &heads)) else {
