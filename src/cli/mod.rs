@@ -3,6 +3,7 @@
 //! prints exactly one JSON document on stdout (snake_case keys, units in key names where not SI);
 //! logs go to stderr through `tracing`.
 
+pub mod bench;
 pub mod check;
 pub mod damping;
 pub mod decay_fit;
@@ -82,6 +83,9 @@ pub enum Command {
     /// The NR 667 polar plot of one condition in one sea state (Sec 1 [4.2]): simulations over
     /// headings and speeds, θsh per cell against θPR/γPR.
     Polar(polar::PolarArgs),
+    /// What one simulated hour costs here (synthesis, restoring, integration) and what the
+    /// whole NR 667 database would cost.
+    Bench(bench::BenchArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -121,6 +125,7 @@ pub fn main() -> ExitCode {
         Command::DecayFit(a) => decay_fit::run(a, &out),
         Command::Simulate(a) => simulate::run(a, &out),
         Command::Polar(a) => polar::run(a, &out),
+        Command::Bench(a) => bench::run(a, &out),
         Command::Damping(a) => damping::run(a, &out),
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),

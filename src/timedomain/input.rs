@@ -12,7 +12,7 @@
 use super::TimeDomainError;
 use super::model::MotionModel;
 use super::restoring::StationWave;
-use crate::waves::{EncounterField, KinematicsBlock, KinematicsSynth};
+use crate::waves::{EncounterField, KinematicsBlock, KinematicsSynth, Precision};
 use nalgebra::Complex;
 
 /// Rows per station: η, ∂η/∂y, ∂η/∂x, mean ∂h/∂z.
@@ -80,7 +80,10 @@ impl WaveInput {
                     phase * f
                 }
             }
-        })?;
+        })?
+        // f32 products (phasors in f64): ~1e-6 m per m of Hs (docs/waves.md), far below the
+        // model's own errors, at about half the cost.
+        .with_precision(Precision::F32);
         Ok(WaveInput {
             synth,
             block: KinematicsBlock::default(),
