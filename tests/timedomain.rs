@@ -33,8 +33,7 @@ fn options(b1: f64) -> ModelOptions {
             n_panels: 20,
             lid: true,
         },
-        radiation_omegas: (0.1, 3.0, 40),
-        diffraction_omegas: (0.2, 2.0, 37),
+        radiation_omegas: (0.1, 2.5, 40),
         roll_damping: RollDampingChoice::Given(LinearQuadratic {
             b1_nms: b1,
             b2_nms2: 0.0,

@@ -55,14 +55,12 @@ pub enum RollDampingChoice {
 pub struct ModelOptions {
     /// Strip-theory options (radiation, diffraction).
     pub strips: StripOptions,
-    /// Encounter frequencies of the radiation coefficients the kernels come from: (lowest,
-    /// highest, count), rad/s.
+    /// Encounter frequencies at which the strips' 2-D problems are solved: the radiation
+    /// coefficients the kernels come from, and the diffraction (interpolated between them, zero
+    /// outside): (lowest, highest, count), rad/s.
     pub radiation_omegas: (f64, f64, usize),
     /// State-space fit options.
     pub fit: FitOptions,
-    /// Encounter frequencies at which the sectional problems are solved for the diffraction
-    /// (interpolated between): (lowest, highest, count), rad/s.
-    pub diffraction_omegas: (f64, f64, usize),
     /// Viscous roll damping.
     pub roll_damping: RollDampingChoice,
 }
@@ -73,7 +71,6 @@ impl Default for ModelOptions {
             strips: StripOptions::default(),
             radiation_omegas: (0.1, 3.0, 60),
             fit: FitOptions::default(),
-            diffraction_omegas: (0.05, 3.0, 60),
             roll_damping: RollDampingChoice::Ship {
                 amplitude_rad: 10f64.to_radians(),
             },
@@ -166,9 +163,45 @@ impl MotionModel {
             )));
         }
         let omegas = linspace(lo, hi, n);
-        let radiation = strips.radiation_coefficients(&omegas, 0.0, &DOFS)?;
+        let t = std::time::Instant::now();
+        // One set of 2-D solutions serves the radiation coefficients and the diffraction.
+        let section_solutions = omegas
+            .iter()
+            .map(|&w| strips.solve_sections(Frequency::Finite(w)))
+            .collect::<Result<Vec<_>, _>>()?;
+        let mut added_mass = Vec::with_capacity(n);
+        let mut damping = Vec::with_capacity(n);
+        for (sols, &w) in section_solutions.iter().zip(&omegas) {
+            let (a, b) = strips.assemble(sols, w, 0.0, &DOFS);
+            added_mass.push(a);
+            damping.push(b);
+        }
+        let (added_mass_inf, _) = strips.assemble(
+            &strips.solve_sections(Frequency::Infinite)?,
+            f64::INFINITY,
+            0.0,
+            &DOFS,
+        );
+        let radiation = RadiationCoefficients {
+            dofs: DOFS.to_vec(),
+            reference_m: strips.reference_m,
+            speed_ms: 0.0,
+            omega_rad_s: omegas.clone(),
+            added_mass,
+            damping,
+            added_mass_inf,
+        };
+        tracing::info!(
+            "2-D solutions and radiation coefficients at {n} frequencies: {:.2} s",
+            t.elapsed().as_secs_f64()
+        );
+        let t = std::time::Instant::now();
         let kopts = KernelOptions::for_frequencies(&omegas);
         let report = MemoryReport::compute(&radiation, &kopts, &opts.fit)?;
+        tracing::info!(
+            "memory functions and state-space fits: {:.2} s",
+            t.elapsed().as_secs_f64()
+        );
         let mut warnings = Vec::new();
         let mut filters = Vec::new();
         for pm in &report.models {
@@ -233,17 +266,7 @@ impl MotionModel {
                 }
             }
         };
-        let (dlo, dhi, dn) = opts.diffraction_omegas;
-        if !(dlo > 0.0 && dhi > dlo && dn >= 2) {
-            return Err(TimeDomainError::Input(format!(
-                "diffraction frequencies ({dlo}, {dhi}, {dn}): need 0 < lowest < highest and ≥ 2"
-            )));
-        }
-        let diffraction_omegas = linspace(dlo, dhi, dn);
-        let section_solutions = diffraction_omegas
-            .iter()
-            .map(|&w| strips.solve_sections(Frequency::Finite(w)))
-            .collect::<Result<Vec<_>, _>>()?;
+        let diffraction_omegas = omegas;
         Ok(MotionModel {
             mass_kg: mass,
             inertia_kg_m2: inertia,
