@@ -2,11 +2,11 @@
 //! loading condition, Tz, heading β and speed V:
 //!
 //! > - if the roll angle at some Hs is < 5°, every smaller Hs may be taken as < 5°;
-//! > - if the roll angle at some Hs exceeds the threshold of [4], every larger Hs may be taken as
+//! > - if the roll angle at some Hs exceeds the threshold of \[4\], every larger Hs may be taken as
 //! >   exceeding it.
 //!
 //! Here "the roll angle" is θsh of Sec 1 [3.3.3] (from [`super::median_maximum`]) and "the
-//! threshold of [4]" is the limit of the criterion θsh < θPR/γPR of Sec 1 [4.1.1]; "exceeds" is
+//! threshold of \[4\]" is the limit of the criterion θsh < θPR/γPR of Sec 1 [4.1.1]; "exceeds" is
 //! read as "does not meet the criterion", θsh ≥ θPR/γPR (the two readings differ only on an exact
 //! tie). The inference is only ever applied to levels without a result: a simulated level keeps
 //! its value. A level that both rules would settle the opposite way (a larger Hs below 5° and a

@@ -1,11 +1,11 @@
 //! Statistics the database build reduces each simulation to (NR 667 Sec 1 [3.3.1]–[3.3.3],
-//! App 2 [3.4.2], [4]).
+//! App 2 [3.4.2], \[4\]).
 //!
 //! | file | concept | clause |
 //! |---|---|---|
 //! | [`upcrossing`] | cycles between mean up-crossings, their maxima and minima (sub-sample refined), the zero up-crossing period, the empirical distribution of the maxima; the absolute maximum of a record | App 2 [3.4.2] |
 //! | [`maxima`] | the one-hour maximum with probability of exceedance 0.5 from the n ≥ 20 one-hour maxima: median, distribution-free confidence interval, Gumbel estimate | Sec 1 [3.3.1], [3.3.3] |
-//! | [`weibull`] | Weibull fit of the cycle peaks above a threshold ("with care") and the median / most probable maximum of N cycles from it; Kolmogorov-Smirnov distance | App 2 [3.4.2], [4] |
+//! | [`weibull`] | Weibull fit of the cycle peaks above a threshold ("with care") and the median / most probable maximum of N cycles from it; Kolmogorov-Smirnov distance | App 2 [3.4.2], \[4\] |
 //! | [`early`] | which Hs levels need not be simulated (Sec 1 [3.2.7]) | Sec 1 [3.2.7] |
 //!
 //! ## How the pieces are used

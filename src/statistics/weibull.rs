@@ -1,5 +1,5 @@
 //! Weibull law of the cycle peaks above a threshold and the N-cycle maximum it implies (NR 667
-//! App 2 [3.4.2]: "a Weibull may be fitted to extrapolate, with care"; App 2 [4]).
+//! App 2 [3.4.2]: "a Weibull may be fitted to extrapolate, with care"; App 2 \[4\]).
 //!
 //! ## Model
 //! Of the n peaks of a record (cycle maxima above the mean, [`super::UpcrossingAnalysis`]), the
@@ -22,9 +22,14 @@
 //! With N independent peaks (N = 3600 s / Tz for one hour), P(max < x) = F(x)^N. The median
 //! maximum solves F(x)^N = ½, i.e. 1 − F(x) = 1 − 2^(−1/N); the most probable maximum is the mode
 //! of N·F^(N−1)·f, where, with z = ((x − γ)/α)^k, z·[(N − 1)(1 − F)/F − 1] + (k − 1)/k = 0.
-//! "With care": successive peaks of a narrow-band record are correlated and the fit is
-//! extrapolated beyond the data; both make these values an estimate to compare with the
-//! realizations' direct median ([`super::median_maximum`]), not to replace it.
+//! "With care": the fit is extrapolated beyond the data, and F^N assumes independent peaks while
+//! the peaks of a narrow-band record come in groups (one envelope lasts ≈ 2π/Δω). The peak law
+//! itself is right (for a 20 %-bandwidth Gaussian process the cycle maxima pass a KS test against
+//! Rayleigh and the Weibull fit gives k ≈ 2), but the one-hour maximum is lower than F^N says:
+//! in `tests/statistics.rs`, 20 one-hour records of such a process (≈ 286 cycles an hour) have a
+//! median maximum of 3.05σ, with the whole 90 % interval below the independent-peak 3.47σ. Roll
+//! near resonance is narrower-band still. These values are therefore an estimate to compare with
+//! the realizations' direct median ([`super::median_maximum`]), not to replace it.
 
 use super::{StatisticsError, check_values, kolmogorov_p_value, ks_distance, sorted};
 use serde::Serialize;
