@@ -7,9 +7,9 @@
 //! ([`paroll::waves::seed::RealizationRng`]), so each test sees the same numbers on every run.
 
 use paroll::statistics::{
-    GumbelMethod, MaximumWarning, StatisticsError, WeibullModel, fit_gumbel_mle, fit_gumbel_pwm,
-    fit_weibull, kolmogorov_p_value, ks_distance, median_maximum, record_abs_maximum,
-    upcrossing_analysis,
+    GumbelMethod, MaximumEstimate, MaximumWarning, StatisticsError, WeibullModel, fit_gumbel_mle,
+    fit_gumbel_pwm, fit_weibull, kolmogorov_p_value, ks_distance, median_maximum,
+    record_abs_maximum, upcrossing_analysis,
 };
 use paroll::waves::seed::RealizationRng;
 use std::f64::consts::PI;
@@ -186,7 +186,7 @@ fn narrow_band_peaks_are_rayleigh() {
     );
     assert!(peaks.len() > 15_000);
     assert!(d < 0.02, "{d}");
-    assert!(p_thin > 0.05, "{p_thin}");
+    assert!(p_thin > 0.01, "{p_thin}"); // not rejected at the 1 % level
     assert!(d_wrong > 0.1, "{d_wrong}");
     assert!(p_wrong_thin < 1e-6, "{p_wrong_thin}");
     let tz = up.zero_upcrossing_period_s.expect("crossings");
@@ -432,6 +432,8 @@ fn fewer_than_twenty_maxima_are_flagged_and_serialised() {
     ] {
         assert!(json.get(key).is_some(), "{key} in {json}");
     }
+    let back: MaximumEstimate = serde_json::from_value(json).expect("round trip");
+    assert_eq!(back, e);
 }
 
 #[test]

@@ -15,13 +15,13 @@
 //! ([`HsStatus::meets_criterion`] says so).
 
 use super::StatisticsError;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The 5° of Sec 1 [3.2.7], in rad.
 pub const SMALL_ROLL_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
 
 /// What is known of one Hs level of a (condition, Tz, β, V) case.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum HsStatus {
     /// Simulated: θsh, rad.
     Known {

@@ -24,7 +24,7 @@
 //! [`MaximumWarning::FewerThanRequired`] flag in the result.
 
 use super::{StatisticsError, check_values, ks_distance, sorted};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Realizations per combination required by NR 667 Sec 1 [3.3.1].
 pub const NR667_MIN_REALIZATIONS: usize = 20;
@@ -36,7 +36,7 @@ pub const DEFAULT_CONFIDENCE: f64 = 0.90;
 const EULER_GAMMA: f64 = 0.577_215_664_901_532_9;
 
 /// How a Gumbel law was fitted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum GumbelMethod {
     /// Maximum likelihood.
     MaximumLikelihood,
@@ -46,7 +46,7 @@ pub enum GumbelMethod {
 
 /// A fitted Gumbel (type I extreme-value) law F(x) = exp(−exp(−(x − μ)/β)), in the unit of the
 /// data it was fitted to.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct GumbelFit {
     /// Location μ (the mode), data unit.
     pub location: f64,
@@ -78,7 +78,7 @@ impl GumbelFit {
 }
 
 /// Something to know about a [`MaximumEstimate`].
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum MaximumWarning {
     /// Fewer maxima than NR 667 Sec 1 [3.3.1] requires.
     FewerThanRequired {
@@ -102,7 +102,7 @@ pub enum MaximumWarning {
 
 /// The maximum with probability of exceedance 0.5 of a combination, NR 667 Sec 1 [3.3.3], from
 /// its n one-hour maxima. Angles in rad.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MaximumEstimate {
     /// Number of one-hour maxima.
     pub n: usize,

@@ -10,7 +10,8 @@
 //!
 //! ## How the pieces are used
 //! A realization's roll record (rad, uniform time step) gives its one-hour maximum
-//! θmax = max(max θ, −min θ) by [`record_abs_maximum`]; the n ≥ 20 realizations of a
+//! θmax = max(max θ, −min θ) by [`record_abs_maximum`] (with σ, Tz and the cycle count in
+//! [`summarize_record`]); the n ≥ 20 realizations of a
 //! combination (condition, Hs, Tz, β, V) give n such maxima, and [`median_maximum`] reduces them
 //! to θsh, the one-hour maximum exceeded with probability 0.5 (Sec 1 [3.3.3]). The up-crossing
 //! analysis ([`upcrossing_analysis`]) and the Weibull fit ([`fit_weibull`]) are the App 2 [3.4.2]
@@ -38,8 +39,8 @@ pub use maxima::{
     median_order_statistic_interval,
 };
 pub use upcrossing::{
-    Cycle, EmpiricalDistribution, RecordExtreme, UpcrossingAnalysis, record_abs_maximum,
-    upcrossing_analysis,
+    Cycle, EmpiricalDistribution, RecordExtreme, RecordSummary, UpcrossingAnalysis,
+    record_abs_maximum, summarize_record, upcrossing_analysis,
 };
 pub use weibull::{WeibullFit, WeibullModel, fit_weibull};
 

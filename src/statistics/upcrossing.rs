@@ -20,10 +20,10 @@
 
 use super::{StatisticsError, check_dt, check_values, sorted};
 use crate::waves::stats::mean_variance;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One cycle between two consecutive up-crossings of the mean.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Cycle {
     /// Time of the up-crossing that opens the cycle, s (linear interpolation).
     pub start_s: f64,
@@ -42,7 +42,7 @@ pub struct Cycle {
 }
 
 /// Sorted values with their plotting positions: an empirical distribution function.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EmpiricalDistribution {
     /// The values, ascending.
     pub values: Vec<f64>,
@@ -81,7 +81,7 @@ impl EmpiricalDistribution {
 }
 
 /// The up-crossing analysis of one record (App 2 [3.4.2]).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct UpcrossingAnalysis {
     /// Time step, s.
     pub dt_s: f64,
@@ -141,7 +141,7 @@ impl UpcrossingAnalysis {
 }
 
 /// The largest |x| of a record, with both signed extremes (all parabolically refined).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RecordExtreme {
     /// max(max x, −min x), record unit (for roll: the one-hour maximum roll angle, rad).
     pub abs_max: f64,
@@ -157,6 +157,44 @@ pub struct RecordExtreme {
     pub min: f64,
     /// Time of the smallest value, s.
     pub t_min_s: f64,
+}
+
+/// What a simulation's record is reduced to for the database: its one-hour maximum and the
+/// up-crossing summary (record unit: rad for roll).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RecordSummary {
+    /// Number of samples.
+    pub n_samples: usize,
+    /// Record length, s.
+    pub duration_s: f64,
+    /// Record mean.
+    pub mean: f64,
+    /// Standard deviation about the mean.
+    pub std_dev: f64,
+    /// The absolute maximum and both signed extremes ([`record_abs_maximum`]).
+    pub extreme: RecordExtreme,
+    /// Mean zero up-crossing period of the record mean, s (`None` with fewer than two crossings).
+    pub zero_upcrossing_period_s: Option<f64>,
+    /// Complete cycles between up-crossings of the mean.
+    pub n_cycles: usize,
+}
+
+/// The [`RecordSummary`] of the record `x` sampled every `dt_s` seconds: one pass of
+/// [`upcrossing_analysis`] (about the record mean) and [`record_abs_maximum`] (about zero).
+///
+/// Errors: empty record, a non-finite sample, dt ≤ 0.
+pub fn summarize_record(x: &[f64], dt_s: f64) -> Result<RecordSummary, StatisticsError> {
+    let up = upcrossing_analysis(x, dt_s, None)?;
+    let extreme = record_abs_maximum(x, dt_s)?;
+    Ok(RecordSummary {
+        n_samples: up.n_samples,
+        duration_s: up.duration_s,
+        mean: up.mean,
+        std_dev: up.std_dev,
+        extreme,
+        zero_upcrossing_period_s: up.zero_upcrossing_period_s,
+        n_cycles: up.n_cycles(),
+    })
 }
 
 /// Vertex of the parabola through samples i − 1, i, i + 1: (offset in steps, value). Without two
@@ -363,6 +401,25 @@ mod tests {
         assert_eq!((e.abs_max, e.time_s), (2.0, 2.0));
         let one = record_abs_maximum(&[-0.2], 1.0).expect("valid");
         assert_eq!(one.abs_max, 0.2);
+    }
+
+    #[test]
+    fn summary_of_a_sine() {
+        let x: Vec<f64> = (0..1001).map(|i| 0.2 * (0.1 * i as f64).sin()).collect();
+        let s = summarize_record(&x, 0.5).expect("valid");
+        assert_eq!((s.n_samples, s.duration_s), (1001, 500.0));
+        assert!((s.extreme.abs_max - 0.2).abs() < 1e-4);
+        assert!((s.std_dev - 0.2 / 2f64.sqrt()).abs() < 2e-3);
+        let tz = s.zero_upcrossing_period_s.expect("crossings");
+        assert!(
+            (tz - 0.5 * 2.0 * std::f64::consts::PI / 0.1).abs() < 0.05,
+            "{tz}"
+        );
+        // The record mean is slightly positive (15.9 periods), so x₀ = 0 is below it: 16
+        // up-crossings of the mean, 15 cycles.
+        assert!(s.mean > 0.0);
+        assert_eq!(s.n_cycles, 15);
+        assert!(summarize_record(&[], 0.5).is_err());
     }
 
     #[test]

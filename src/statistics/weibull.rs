@@ -32,10 +32,10 @@
 //! the realizations' direct median ([`super::median_maximum`]), not to replace it.
 
 use super::{StatisticsError, check_values, kolmogorov_p_value, ks_distance, sorted};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Which Weibull law is fitted.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum WeibullModel {
     /// Shape and scale, location γ = 0 (needs a threshold u ≥ 0).
     TwoParameter,
@@ -44,7 +44,7 @@ pub enum WeibullModel {
 }
 
 /// A Weibull law fitted to the peaks above a threshold (values in the unit of the peaks).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct WeibullFit {
     /// Which law.
     pub model: WeibullModel,
