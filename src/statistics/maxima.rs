@@ -9,16 +9,17 @@
 //!    number of maxima below the true median is binomial B(n, ½), so
 //!    P(X₍ₗ₎ ≤ median ≤ X₍ₙ₊₁₋ₗ₎) = 1 − 2·P(B ≤ l − 1). The interval is the narrowest symmetric
 //!    one of coverage at least the nominal level (default **90 %**, [`DEFAULT_CONFIDENCE`]); the
-//!    exact coverage it reaches is reported (for n = 20 at 90 %: ranks 6 and 15, 95.9 %).
+//!    exact coverage it reaches is reported (for n = 20 at 90 %: ranks 6 and 15, 95.9 %; the
+//!    next narrower, ranks 7 and 14, covers only 88.5 %).
 //! 3. **Gumbel median**: a Gumbel law F(x) = exp(−exp(−(x − μ)/β)) fitted by maximum likelihood
 //!    (probability-weighted moments as the fallback), median μ − β·ln(ln 2). Why Gumbel rather
 //!    than a generalized extreme-value law: the maximum of many cycles whose peaks have an
 //!    exponential-type tail (Rayleigh, Weibull — the narrow-band Gaussian roll and its
 //!    non-linear distortions) lies in the Gumbel domain of attraction; with 20 maxima the GEV
-//!    shape parameter would have a standard error of about 0.2, larger than any shape one wants to
-//!    resolve, and would make the median estimate noisier, not better. The Gumbel median uses all
-//!    20 values and has a smaller variance than the sample median when the law is Gumbel; a
-//!    difference between the two beyond the interval signals that the law is not.
+//!    shape parameter would have a standard error of the order of 0.2, larger than any shape one
+//!    wants to resolve, and would make the median estimate noisier, not better. The Gumbel
+//!    median uses all 20 values and has a smaller variance than the sample median when the law
+//!    is Gumbel; a difference between the two beyond the interval signals that the law is not.
 //!
 //! Fewer than [`NR667_MIN_REALIZATIONS`] maxima are accepted (down to 2) with a
 //! [`MaximumWarning::FewerThanRequired`] flag in the result.

@@ -147,10 +147,8 @@ impl WeibullFit {
             let s = self.fraction_above * (-(z - zu)).exp();
             z * ((n - 1.0) * s / (1.0 - s) - 1.0) + (k - 1.0) / k
         };
+        // At z = zᵤ (or just above 0 without truncation) h > 0 unless the mode is below u.
         let mut lo = zu.max(1e-300);
-        if self.fraction_above >= 1.0 && zu <= 0.0 {
-            lo = 1e-12;
-        }
         if h(lo).is_nan() || h(lo) <= 0.0 {
             return Err(StatisticsError::OutsideModel(format!(
                 "most probable maximum of {n} peaks at or below the threshold {}",
@@ -305,7 +303,7 @@ pub fn fit_weibull(
         WeibullModel::ThreeParameter => {
             let lo = threshold - 4.0 * (x_max - threshold);
             // γ = u is allowed (exceedances strictly above u).
-            let hi = threshold.min(x_min - 1e-9 * (x_max - x_min));
+            let hi = threshold; // < x_min: every fitted peak lies strictly above u
             let (g, _) =
                 grid_golden_max(|g| profile_in_shape(&above, threshold, g).2, lo, hi, 24, 40);
             (g, profile_in_shape(&above, threshold, g))
