@@ -11,8 +11,11 @@
 //! | [`hydrodynamics`] | linear hydrodynamics: Frank close-fit sections, strip theory (STF), excitation (Froude-Krylov and diffraction apart), RAOs, Capytaine import, memory functions and their state-space fit | App 2 [3.2.2]–[3.2.3] |
 //! | [`damping`] | roll damping: ship-file coefficients, roll-decay fit, simplified Ikeda; linear + quadratic, wave part not counted twice | Sec 1 [3.2.5], App 2 [3.3.3] |
 //! | [`waves`] | PM/JONSWAP spectra, cos^n spreading, sea-state grid, realizations, encounter, incident-wave kinematics | Sec 1 [3.2.1], [3.3.1]–[3.3.2], App 1 [3.1.3] |
+//! | [`timedomain`] | non-linear heave-roll-pitch simulation: sectional Froude-Krylov + hydrostatics on the instantaneous wetted hull, Cummins radiation (state space), linear diffraction, viscous roll damping, RK4 | Sec 1 [3.1], App 2 [3.2.3] |
+//! | [`statistics`] | up-crossing analysis, one-hour maxima, θsh = median with interval and Gumbel estimate, Weibull peaks, Sec 1 [3.2.7] Hs inference | Sec 1 [3.2.7], [3.3.3], App 2 [3.4.2] |
+//! | [`assessment`] | one condition and sea state over headings × speeds: θsh per cell, the polar plot | Sec 1 [3.2]–[3.3], [4.1]–[4.2] |
 //! | [`rules`] | preliminary check, loading conditions, roll criterion | Sec 1 [1.2], [2.1], [4.1] |
-//! | [`plots`] | figures (SVG/PNG) with a bundled font | App 3 Fig 2, Fig 3 |
+//! | [`plots`] | figures (SVG/PNG) with a bundled font, the two-colour polar plot | App 3 Fig 2–7, Sec 1 [4.2] |
 //! | [`cli`] | the `paroll` command line | — |
 //!
 //! ## Axes and conventions (documented once, used everywhere)

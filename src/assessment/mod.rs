@@ -10,6 +10,7 @@
 
 use crate::plots::polar::PolarCell;
 use crate::ship::{Condition, Ship};
+use crate::statistics::{self, MaximumEstimate};
 use crate::timedomain::TimeDomainError;
 use crate::timedomain::input::WaveInput;
 use crate::timedomain::model::{ModelOptions, MotionModel};
@@ -68,6 +69,9 @@ pub struct CellResult {
     pub maxima_deg: Vec<f64>,
     /// θsh: median of the maxima, deg (Sec 1 [3.3.3]).
     pub theta_sh_deg: f64,
+    /// The median with its distribution-free interval and the Gumbel estimate (rad), when
+    /// there are at least two realizations.
+    pub estimate: Option<MaximumEstimate>,
     /// Runs stopped at the capsize heel.
     pub capsized: usize,
 }
@@ -104,19 +108,6 @@ impl Assessment {
                 roll_deg: c.theta_sh_deg,
             })
             .collect()
-    }
-}
-
-fn median(v: &mut [f64]) -> f64 {
-    v.sort_by(|a, b| a.total_cmp(b));
-    let n = v.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
     }
 }
 
@@ -162,20 +153,35 @@ pub fn assess(
                     opts.simulation.dt_s,
                 )?;
                 let rec = sim.run(&mut input, hs_m, &opts.simulation)?;
-                let m = rec.roll_rad.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-                Ok((h, m.to_degrees(), rec.capsized_at_s.is_some()))
+                let m = statistics::record_abs_maximum(&rec.roll_rad, rec.dt_s)?.abs_max;
+                // A capsized run stopped at the capsize heel: its maximum is at least that.
+                let m = if rec.capsized_at_s.is_some() {
+                    m.max(opts.simulation.capsize_heel_rad)
+                } else {
+                    m
+                };
+                Ok((h, m, rec.capsized_at_s.is_some()))
             })
             .collect::<Result<_, TimeDomainError>>()?;
         for (h, &beta) in opts.headings_deg.iter().enumerate() {
             let mut m: Vec<f64> = maxima.iter().filter(|x| x.0 == h).map(|x| x.1).collect();
             let capsized = maxima.iter().filter(|x| x.0 == h && x.2).count();
-            let theta = median(&mut m.clone());
             m.sort_by(|a, b| a.total_cmp(b));
+            let estimate = if m.len() >= 2 {
+                Some(statistics::median_maximum(
+                    &m,
+                    statistics::DEFAULT_CONFIDENCE,
+                )?)
+            } else {
+                None
+            };
+            let theta = estimate.as_ref().map(|e| e.median_rad).unwrap_or(m[0]);
             cells.push(CellResult {
                 speed_kn: v,
                 heading_deg: beta,
-                maxima_deg: m,
-                theta_sh_deg: theta,
+                maxima_deg: m.iter().map(|x| x.to_degrees()).collect(),
+                theta_sh_deg: theta.to_degrees(),
+                estimate,
                 capsized,
             });
         }

@@ -37,6 +37,9 @@ pub enum TimeDomainError {
     /// The wave input could not be synthesised.
     #[error(transparent)]
     Waves(#[from] crate::waves::WaveError),
+    /// A record could not be reduced.
+    #[error(transparent)]
+    Statistics(#[from] crate::statistics::StatisticsError),
     /// The simulation diverged or the model has no equilibrium.
     #[error("simulation: {0}")]
     Diverged(String),
