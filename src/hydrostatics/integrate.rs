@@ -83,6 +83,30 @@ impl WetIntegrals {
 /// Integrates over the part of `mesh` below the surface z = η(x, y) (earth frame) at `pose`.
 /// η is evaluated at panel corners and taken linear over each panel.
 pub fn integrate(mesh: &Mesh, pose: &Pose, eta: impl Fn(f64, f64) -> f64) -> WetIntegrals {
+    integrate_clipped(mesh, pose, |p| p[2] - eta(p[0], p[1]))
+}
+
+/// Pressure force and moment of a general incident pressure field on the wet part of `mesh` at
+/// `pose`: the pressure per ρg at an earth point (x, y, z) is `head(x, y, z) − z` (m), the hull
+/// is wet where it is positive. The pressure is evaluated at panel corners and taken linear over
+/// each panel, and the panels are clipped where it vanishes, exactly as [`integrate`] does for
+/// p = ρg(η − z). Used as the panel reference for the Froude-Krylov pressure with the Smith
+/// effect (dynamic head decaying with depth, NR 667 Sec 1 [3.1.2], App 2 [3.2.3]).
+///
+/// Only [`WetIntegrals::force`] and [`WetIntegrals::moment`] (m³ and m⁴, multiply by ρg) and
+/// the wetted area are meaningful: the volume and waterplane fields assume a calm-water cap.
+pub fn integrate_head(
+    mesh: &Mesh,
+    pose: &Pose,
+    head: impl Fn(f64, f64, f64) -> f64,
+) -> WetIntegrals {
+    integrate_clipped(mesh, pose, |p| p[2] - head(p[0], p[1], p[2]))
+}
+
+/// The shared clipping loop: `above(p)` is the signed height of earth point `p` above the zero
+/// of the pressure head (wet where negative; the head is its opposite).
+#[inline]
+fn integrate_clipped(mesh: &Mesh, pose: &Pose, above: impl Fn([f64; 3]) -> f64) -> WetIntegrals {
     let r = pose.rotation();
     let earth: Vec<[f64; 3]> = mesh
         .vertices
@@ -93,7 +117,7 @@ pub fn integrate(mesh: &Mesh, pose: &Pose, eta: impl Fn(f64, f64) -> f64) -> Wet
         })
         .collect();
     // Signed distance above the surface: d = z − η (wet where d < 0); head h = −d.
-    let d: Vec<f64> = earth.iter().map(|p| p[2] - eta(p[0], p[1])).collect();
+    let d: Vec<f64> = earth.iter().map(|&p| above(p)).collect();
     let mut acc = WetIntegrals::default();
     for t in &mesh.triangles {
         let idx = [t[0] as usize, t[1] as usize, t[2] as usize];

@@ -22,7 +22,7 @@ pub use equilibrium::{
     Equilibrium, EquilibriumError, GzPoint, Wave, equilibrium, gm_numeric, gm_on_wave, gz_at,
     gz_curve,
 };
-pub use integrate::{WetIntegrals, integrate};
+pub use integrate::{WetIntegrals, integrate, integrate_head};
 
 use crate::geometry::Hull;
 use nalgebra::{Matrix3, Vector3};

@@ -1,2 +1,656 @@
 //! Froude-Krylov + hydrostatic loads on the instantaneous wetted hull, by sections
-//! (NR 667 Sec 1 [3.1.2]). Placeholder: implemented on the `fk` branch.
+//! (NR 667 Sec 1 [3.1.2]: "the Froude-Krylov and hydrostatic forces are computed on the
+//! instantaneous wetted surface"; App 2 [3.2.3]: non-linear restoring in the time domain).
+//!
+//! The panel integration of [`crate::hydrostatics::integrate`] costs about a millisecond on the
+//! sample ship's 17 000 panels; the time-domain solver needs this load at every Runge-Kutta stage
+//! of every step (performance budget: a few microseconds). So the hull is represented by `N`
+//! transverse slabs (stations), each a body-frame section polygon of length Δx, and the
+//! incident pressure is taken **planar per station**. The sectional result is validated against
+//! the panel integration of the same hull (`tests/restoring.rs`).
+//!
+//! ## Pressure model
+//! At station x_s the undisturbed pressure per ρg (the head) at an earth point (x, y, z) is
+//!
+//! P = η + η_x (x − x_s) + η_y y − z + h_z · min(z, 0),
+//!
+//! where η, η_x = ∂η/∂x, η_y = ∂η/∂y are the elevation and its slopes at the horizontal point
+//! (x_s, 0) of the ship's (non-pitching, non-rolling) frame and h_z is the mean vertical gradient
+//! of the dynamic head over the station's draft T (for a component a·cos ψ,
+//! h_z = a·(1 − e^{−kT})/T·cos ψ; the caller computes it, see [`StationWave`]).
+//!
+//! * Above the mean level (z ≥ 0) P = η(x, y) − z with η linear: the hydrostatic pressure under
+//!   the local wave surface, i.e. the constant extrapolation of the dynamic head above z = 0 of
+//!   [`crate::waves::kinematics`]. It vanishes on the free surface.
+//! * Below (z < 0) the dynamic part is η + h_z z: it matches the linear-theory head a·e^{kz}cos ψ
+//!   at z = 0 and at the keel z = −T and is linear in between (the chord of the exponential: the
+//!   Smith effect, within (kT)²/8 of the wave amplitude). With h_z = 0 the field is the purely
+//!   hydrostatic p = ρg(η − z) of "GM on a wave" ([`crate::hydrostatics::gm_on_wave`]).
+//!
+//! P is continuous and piecewise linear: P = L₁ = η + η_x(x − x_s) + η_y y − z above z = 0 and
+//! P = L₂ = L₁ + h_z z below. The wetted region of a slab is W = {P > 0} inside the hull.
+//!
+//! ## Loads by the divergence theorem
+//! P vanishes on the surface that closes the wetted hull (the broken surface P = 0), so the
+//! pressure force and moment on the wetted hull are volume integrals over W:
+//!
+//! F = −ρg ∫_W ∇P dV,  M = −ρg ∫_W r × ∇P dV = ρg ∫_W ∇P × r dV,
+//!
+//! with ∇P = (η_x, η_y, −1) above z = 0 and ∇P + (0, 0, h_z) below. Per unit length of a
+//! station, with A the wetted area, S = ∫ r dA its earth first moment and A⁻, S⁻ the same for the
+//! part below z = 0:
+//!
+//! * f_x = −ρg η_x A, f_y = −ρg η_y A, f_z = ρg (A − h_z A⁻);
+//! * m_x = ρg (S_y − h_z S⁻_y + η_y S_z) (roll, positive starboard down);
+//! * m_y = −ρg (S_x − h_z S⁻_x + η_x S_z) (pitch, positive bow down), i.e. z_c f_x − x f_z;
+//! * m_z = ρg (η_x S_y − η_y S_x).
+//!
+//! In calm water (all wave terms zero) F = ρg∇ ẑ and M = ρg ∇ (B × ẑ): buoyancy at the centre of
+//! buoyancy. The η_x terms matter: the surge force density acts at the depth of the section's
+//! centroid and its pitch moment is a few per cent of the wave pitch moment (measured in the
+//! tests); they are kept.
+//!
+//! ## Geometry, exactly
+//! Each station is the hull section at x_s (both sides of the symmetric half contour,
+//! [`crate::geometry::Section`], simplified within a few millimetres) as a polygon in body
+//! coordinates (u, v) = (y_b, z_b). At a pose (heave, heel φ, trim θ; r_e = R_y(θ)R_x(φ) r_b +
+//! heave ẑ) the earth coordinates of a point of the station plane are affine in (u, v), so L₁, L₂
+//! and z_e are affine in (u, v) too: the wet region is the polygon clipped by a broken line,
+//! integrated exactly. The slab is the prism of the body section along body x (exact volume when
+//! trimmed), and the earth x of a point off the centreline (x_s cos θ + sin θ (u sin φ + v cos φ))
+//! enters P through η_x.
+//!
+//! The integrals are taken by Green's theorem along the polygon, with no clipped polygon built:
+//! every edge (split where it crosses z_e = 0) contributes its wet part in closed form, and the
+//! closing line P = 0 contributes only through its end points, because a chain on a straight
+//! line (or on the two rays of the broken line, from their common point) is fixed by its end
+//! points. The cost per call is one pass over the stations' vertices with a few crossings each,
+//! no allocation.
+//!
+//! ## Stations
+//! `N` equal cells between the aftmost and foremost hull sections, a station at the middle of each
+//! (midpoint rule, weight Δx): the end sections' transom and stem are met within half a cell,
+//! and the calm-water volume and centre of buoyancy match the panel mesh to well within the
+//! 0.5 % the tests demand (see `tests/restoring.rs` for the measured figures).
+
+use crate::geometry::{Hull, Section, SectionPoint};
+use crate::hydrostatics::Pose;
+use crate::units::G;
+use nalgebra::Vector3;
+use thiserror::Error;
+
+/// Incident wave at one station at one instant, already scaled by Hs (SI).
+///
+/// All values are taken at the horizontal point (x_s, 0) of the ship's steadily moving frame
+/// (x_s from [`SectionRestoring::stations_x_m`]), at the instant of the evaluation.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct StationWave {
+    /// Surface elevation η, m (positive up).
+    pub eta_m: f64,
+    /// Transverse slope ∂η/∂y (y to port), dimensionless.
+    pub deta_dy: f64,
+    /// Longitudinal slope ∂η/∂x (x forward), dimensionless.
+    pub deta_dx: f64,
+    /// Mean vertical gradient of the dynamic pressure head over the station's draft, 1/m·m = –
+    /// (dimensionless): (h(0) − h(−T))/T, for a component a·cos ψ a·(1 − e^{−kT})/T·cos ψ with
+    /// T from [`SectionRestoring::station_drafts_m`]. Zero gives p = ρg(η − z) without the Smith
+    /// effect.
+    pub dhead_dz: f64,
+}
+
+/// Pressure load in the earth frame: force (N) and moment about the earth origin (N·m).
+///
+/// The earth origin is on the calm-water level below the body origin (the AP on the centreline)
+/// when the pose has no surge (see [`Pose`]); moment components are about the earth x (roll,
+/// positive starboard down), y (pitch, positive bow down) and z axes.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct PressureLoad {
+    /// Force (x forward, y to port, z up), N.
+    pub force_n: Vector3<f64>,
+    /// Moment about the earth origin, N·m.
+    pub moment_nm: Vector3<f64>,
+}
+
+impl PressureLoad {
+    /// The moment about the earth point `point_m` (m), e.g. the centre of gravity, N·m.
+    pub fn moment_about(&self, point_m: Vector3<f64>) -> Vector3<f64> {
+        self.moment_nm - point_m.cross(&self.force_n)
+    }
+}
+
+/// Why a sectional restoring model cannot be built.
+#[derive(Debug, Error)]
+pub enum RestoringError {
+    /// The number of stations is outside 2…1000.
+    #[error("the number of stations must be in 2…1000, got {0}")]
+    BadStations(usize),
+    /// The hull has fewer than two sections or no length.
+    #[error("the hull has no length to cut stations from ({0})")]
+    EmptyHull(String),
+    /// The water density is not a positive number.
+    #[error("water density must be a positive number of kg/m³, got {0}")]
+    BadDensity(f64),
+    /// A station section could not be interpolated.
+    #[error("no hull section at station x = {0:.3} m")]
+    NoSection(f64),
+}
+
+/// Factors that turn the centreline values of one wave component into the plane that fits it
+/// best (least squares) across a station of half-breadth `half_breadth_m` (m), for a transverse
+/// wavenumber `ky_rad_m` (rad/m): returns (f_mean, f_slope), to multiply η, ∂η/∂x and the Smith
+/// gradient by f_mean = sin κ/κ and ∂η/∂y by f_slope = 3(sin κ − κ cos κ)/κ³, κ = k_y·b.
+///
+/// The planar model holds η linear across each station; evaluated with the point derivatives
+/// at the centreline it misses the curvature of a short oblique or beam wave, −½a k_y² y² cos ψ
+/// (−15 % of the amplitude at the side of a 40 m ship in a 131 m beam wave). The fitted plane
+/// has the same mean and first moment ∫ y η dy over the breadth as the wave, so the heave force
+/// and roll moment of a wall-sided section are exact (see `tests/restoring.rs` for the
+/// measured effect). Both factors are 1 in head and following seas (k_y = 0) and depend only on
+/// the geometry and the component: compute them once per component and station.
+pub fn transverse_fit(ky_rad_m: f64, half_breadth_m: f64) -> (f64, f64) {
+    let k = (ky_rad_m * half_breadth_m).abs();
+    if k < 1e-3 {
+        // Series: sin κ/κ ≈ 1 − κ²/6, 3(sin κ − κ cos κ)/κ³ ≈ 1 − κ²/10.
+        let k2 = k * k;
+        (1.0 - k2 / 6.0, 1.0 - k2 / 10.0)
+    } else {
+        let (sn, cs) = k.sin_cos();
+        (sn / k, 3.0 * (sn - k * cs) / (k * k * k))
+    }
+}
+
+/// Relative tolerance of the section simplification, fraction of the largest half-breadth.
+const SIMPLIFY_REL: f64 = 2e-4;
+
+/// Sectional Froude-Krylov + hydrostatic load model of a hull (see the module docs).
+#[derive(Debug, Clone)]
+pub struct SectionRestoring {
+    /// Body x of each station, m.
+    x_m: Vec<f64>,
+    /// Length represented by each station, m.
+    dx_m: Vec<f64>,
+    /// Largest half-breadth of each station's section, m.
+    half_breadth_m: Vec<f64>,
+    /// Start of each station's vertices in `u`, `v` (length stations + 1).
+    start: Vec<usize>,
+    /// Body y of the polygon vertices (closed implicitly, counter-clockwise), m.
+    u: Vec<f64>,
+    /// Body z of the polygon vertices, m.
+    v: Vec<f64>,
+    /// Reference point height (mid-depth) for the closing-line origins, m.
+    v_ref: f64,
+    /// Distance beyond which the kink of the closing line counts as far from a section, m.
+    far_m: f64,
+    /// ρg, N/m³.
+    rho_g: f64,
+}
+
+/// Integrals over a region of the station plane, body coordinates: area, ∫u dA, ∫v dA.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    a: f64,
+    u: f64,
+    v: f64,
+}
+
+impl Moments {
+    /// Adds the Green's-theorem contribution of the straight segment p → q
+    /// (½∮(u dv − v du), ∮ ½u² dv, −∮ ½v² du), times `sign`.
+    #[inline(always)]
+    fn seg(&mut self, p: (f64, f64), q: (f64, f64), sign: f64) {
+        let (pu, pv) = p;
+        let (qu, qv) = q;
+        self.a += sign * 0.5 * (pu * qv - pv * qu);
+        self.u += sign * (qv - pv) * (pu * pu + pu * qu + qu * qu) / 6.0;
+        self.v -= sign * (qu - pu) * (pv * pv + pv * qv + qv * qv) / 6.0;
+    }
+}
+
+/// An affine function a0 + au·u + av·v on the station plane.
+#[derive(Debug, Clone, Copy)]
+struct Affine {
+    a0: f64,
+    au: f64,
+    av: f64,
+}
+
+impl Affine {
+    #[inline(always)]
+    fn at(&self, u: f64, v: f64) -> f64 {
+        self.a0 + self.au * u + self.av * v
+    }
+
+    /// The point of the line {f = 0} nearest to (u0, v0) (itself if f is constant).
+    fn foot(&self, u0: f64, v0: f64) -> (f64, f64) {
+        let n2 = self.au * self.au + self.av * self.av;
+        if n2 > 0.0 {
+            let f = self.at(u0, v0) / n2;
+            (u0 - f * self.au, v0 - f * self.av)
+        } else {
+            (u0, v0)
+        }
+    }
+}
+
+/// Wet integrals of one station: the whole wet region W and its part below z_e = 0.
+#[derive(Debug, Clone, Copy, Default)]
+struct StationIntegrals {
+    wet: Moments,
+    below: Moments,
+}
+
+/// Douglas-Peucker simplification of a polyline within `tol` (keeps both ends).
+fn simplify(points: &[SectionPoint], tol: f64) -> Vec<SectionPoint> {
+    let n = points.len();
+    if n <= 2 {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; n];
+    keep[0] = true;
+    keep[n - 1] = true;
+    let mut stack = vec![(0usize, n - 1)];
+    while let Some((i, j)) = stack.pop() {
+        if j <= i + 1 {
+            continue;
+        }
+        let (a, b) = (points[i], points[j]);
+        let (du, dv) = (b.y_m - a.y_m, b.z_m - a.z_m);
+        let len = du.hypot(dv);
+        let (mut worst, mut k_worst) = (0.0, i);
+        for (k, p) in points.iter().enumerate().take(j).skip(i + 1) {
+            let d = if len > 0.0 {
+                ((p.y_m - a.y_m) * dv - (p.z_m - a.z_m) * du).abs() / len
+            } else {
+                (p.y_m - a.y_m).hypot(p.z_m - a.z_m)
+            };
+            if d > worst {
+                worst = d;
+                k_worst = k;
+            }
+        }
+        if worst > tol {
+            keep[k_worst] = true;
+            stack.push((i, k_worst));
+            stack.push((k_worst, j));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter_map(|(p, &k)| k.then_some(*p))
+        .collect()
+}
+
+impl SectionRestoring {
+    /// Cuts `hull` into `n_stations` equal slabs between its aftmost and foremost sections (a
+    /// station at the middle of each, see the module docs), for water of density `rho_kg_m3`
+    /// (kg/m³). About 40 stations resolve waves down to half the ship length.
+    pub fn new(hull: &Hull, n_stations: usize, rho_kg_m3: f64) -> Result<Self, RestoringError> {
+        if !(2..=1000).contains(&n_stations) {
+            return Err(RestoringError::BadStations(n_stations));
+        }
+        if !(rho_kg_m3.is_finite() && rho_kg_m3 > 0.0) {
+            return Err(RestoringError::BadDensity(rho_kg_m3));
+        }
+        if hull.sections.len() < 2 {
+            return Err(RestoringError::EmptyHull(format!(
+                "{} section(s)",
+                hull.sections.len()
+            )));
+        }
+        let (x0, x1) = hull.x_range_m();
+        if x1.partial_cmp(&x0) != Some(std::cmp::Ordering::Greater) {
+            return Err(RestoringError::EmptyHull(format!(
+                "sections from x = {x0} m to {x1} m"
+            )));
+        }
+        let b_max = hull
+            .sections
+            .iter()
+            .flat_map(|s| s.points.iter().map(|p| p.y_m))
+            .fold(0.0, f64::max);
+        let (z_lo, z_hi) = hull.sections.iter().fold((f64::INFINITY, 0.0f64), |m, s| {
+            (m.0.min(s.keel_z_m()), m.1.max(s.top_z_m()))
+        });
+        let size = b_max.max(z_hi - z_lo).max(1e-3);
+        let tol = SIMPLIFY_REL * b_max.max(1e-3);
+        let dx = (x1 - x0) / n_stations as f64;
+        let mut model = SectionRestoring {
+            x_m: Vec::with_capacity(n_stations),
+            dx_m: Vec::with_capacity(n_stations),
+            half_breadth_m: Vec::with_capacity(n_stations),
+            start: vec![0],
+            u: Vec::new(),
+            v: Vec::new(),
+            v_ref: 0.5 * (z_lo + z_hi),
+            far_m: 1e3 * size,
+            rho_g: rho_kg_m3 * G,
+        };
+        for i in 0..n_stations {
+            let x = x0 + (i as f64 + 0.5) * dx;
+            let sec: Section = hull.section_at(x).ok_or(RestoringError::NoSection(x))?;
+            let half = simplify(&sec.points, tol);
+            // Port side keel → deck, then starboard deck → keel (counter-clockwise in (y, z)).
+            for p in &half {
+                model.u.push(p.y_m);
+                model.v.push(p.z_m);
+            }
+            for (k, p) in half.iter().enumerate().rev() {
+                let on_centreline = p.y_m == 0.0;
+                if (k == half.len() - 1 && on_centreline) || k == 0 {
+                    continue; // the same point as its port image (deck at the stem, keel)
+                }
+                model.u.push(-p.y_m);
+                model.v.push(p.z_m);
+            }
+            model.x_m.push(x);
+            model.dx_m.push(dx);
+            model
+                .half_breadth_m
+                .push(half.iter().map(|p| p.y_m).fold(0.0, f64::max));
+            model.start.push(model.u.len());
+        }
+        Ok(model)
+    }
+
+    /// Number of stations.
+    pub fn n_stations(&self) -> usize {
+        self.x_m.len()
+    }
+
+    /// Body x of each station, m forward of the AP: where the caller evaluates each
+    /// [`StationWave`].
+    pub fn stations_x_m(&self) -> &[f64] {
+        &self.x_m
+    }
+
+    /// Length of hull each station represents, m.
+    pub fn stations_dx_m(&self) -> &[f64] {
+        &self.dx_m
+    }
+
+    /// Largest half-breadth of each station's section, m: the b of [`transverse_fit`].
+    pub fn stations_half_breadth_m(&self) -> &[f64] {
+        &self.half_breadth_m
+    }
+
+    /// Total number of polygon vertices over all stations (cost indicator).
+    pub fn n_vertices(&self) -> usize {
+        self.u.len()
+    }
+
+    /// Effective draft of each station for the Smith chord, m: **twice the depth of the centroid
+    /// of the section's calm-water immersed area** at `pose` (0 when the station is dry). This is
+    /// the T of [`StationWave::dhead_dz`], h_z = a·(1 − e^{−kT})/T·cos ψ.
+    ///
+    /// Why not the keel depth: the exact vertical force of the decaying head on a section is
+    /// ρg·a·cos ψ·∫ k e^{kz} dA, i.e. A times the area-mean of k e^{kz} ≈ k (1 + k z̄) (z̄ the
+    /// centroid height, negative), while the chord gives k (1 − kT/2): they agree to first order
+    /// in kT for **any** section shape when T = −2 z̄. For a rectangular section that is the
+    /// draft itself; for a V-section it is 2/3 of the keel depth (the keel depth would
+    /// under-estimate the dynamic force there by ~10 % at kT = 0.6). See
+    /// [`SectionRestoring::station_keel_depths_m`] for the depth of the deepest point.
+    pub fn station_drafts_m(&self, pose: &Pose) -> Vec<f64> {
+        let (sp, cp) = pose.heel_rad.sin_cos();
+        let ct = pose.trim_rad.cos();
+        (0..self.n_stations())
+            .map(|s| {
+                let z = self.z_earth(s, pose);
+                let l1 = Affine {
+                    a0: -z.a0,
+                    au: -z.au,
+                    av: -z.av,
+                };
+                let m = self.station(s, z, l1, 0.0).wet;
+                if m.a > 0.0 {
+                    let zc = z.a0 + (ct * sp * m.u + ct * cp * m.v) / m.a;
+                    (-2.0 * zc).max(0.0)
+                } else {
+                    0.0
+                }
+            })
+            .collect()
+    }
+
+    /// Depth below the calm water of each station's deepest point at `pose` (the keel upright,
+    /// the bilge when heeled far), m; 0 when the station is clear of the water.
+    pub fn station_keel_depths_m(&self, pose: &Pose) -> Vec<f64> {
+        (0..self.n_stations())
+            .map(|s| {
+                let z = self.z_earth(s, pose);
+                let (lo, hi) = (self.start[s], self.start[s + 1]);
+                let deepest = self.u[lo..hi]
+                    .iter()
+                    .zip(&self.v[lo..hi])
+                    .map(|(&u, &v)| z.at(u, v))
+                    .fold(f64::INFINITY, f64::min);
+                (-deepest).max(0.0)
+            })
+            .collect()
+    }
+
+    /// Earth z of the station plane as an affine function of (u, v).
+    fn z_earth(&self, s: usize, pose: &Pose) -> Affine {
+        let (sp, cp) = pose.heel_rad.sin_cos();
+        let (st, ct) = pose.trim_rad.sin_cos();
+        Affine {
+            a0: pose.heave_m - st * self.x_m[s],
+            au: ct * sp,
+            av: ct * cp,
+        }
+    }
+
+    /// Pressure load of the incident wave + hydrostatics at `pose`, with `waves[s]` the wave at
+    /// station `s` (see [`StationWave`]): force N and moment about the earth origin N·m.
+    ///
+    /// # Panics
+    /// If `waves.len()` differs from the number of stations (a programming error).
+    pub fn load(&self, pose: &Pose, waves: &[StationWave]) -> PressureLoad {
+        assert_eq!(
+            waves.len(),
+            self.n_stations(),
+            "one StationWave per station"
+        );
+        self.load_with(pose, |s| waves[s])
+    }
+
+    /// Hydrostatic load in calm water at `pose` (buoyancy and its moment about the earth
+    /// origin), N and N·m.
+    pub fn load_calm(&self, pose: &Pose) -> PressureLoad {
+        self.load_with(pose, |_| StationWave::default())
+    }
+
+    #[inline(always)]
+    fn load_with(&self, pose: &Pose, wave: impl Fn(usize) -> StationWave) -> PressureLoad {
+        let (sp, cp) = pose.heel_rad.sin_cos();
+        let (st, ct) = pose.trim_rad.sin_cos();
+        let mut force = Vector3::zeros();
+        let mut moment = Vector3::zeros();
+        for s in 0..self.n_stations() {
+            let w = wave(s);
+            let x = self.x_m[s];
+            let z = Affine {
+                a0: pose.heave_m - st * x,
+                au: ct * sp,
+                av: ct * cp,
+            };
+            // L₁ = η + η_x (x_e − x_s) + η_y y_e − z_e, with x_e − x_s = x(cosθ − 1) +
+            // sinθ (u sinφ + v cosφ) and y_e = u cosφ − v sinφ.
+            let l1 = Affine {
+                a0: w.eta_m + w.deta_dx * x * (ct - 1.0) - z.a0,
+                au: w.deta_dx * st * sp + w.deta_dy * cp - z.au,
+                av: w.deta_dx * st * cp - w.deta_dy * sp - z.av,
+            };
+            let m = self.station(s, z, l1, w.dhead_dz);
+            let dx = self.dx_m[s];
+            // Earth first moments of the slab: R (x A, ∫u, ∫v) + heave A ẑ, times Δx.
+            let earth = |q: Moments| {
+                Vector3::new(
+                    ct * x * q.a + st * sp * q.u + st * cp * q.v,
+                    cp * q.u - sp * q.v,
+                    -st * x * q.a + ct * sp * q.u + ct * cp * q.v + pose.heave_m * q.a,
+                ) * dx
+            };
+            let (a, a_lo) = (m.wet.a * dx, m.below.a * dx);
+            let (r, r_lo) = (earth(m.wet), earth(m.below));
+            let grad = Vector3::new(w.deta_dx, w.deta_dy, -1.0);
+            let hz = Vector3::new(0.0, 0.0, w.dhead_dz);
+            force -= grad * a + hz * a_lo;
+            moment += grad.cross(&r) + hz.cross(&r_lo);
+        }
+        PressureLoad {
+            force_n: force * self.rho_g,
+            moment_nm: moment * self.rho_g,
+        }
+    }
+
+    /// Wet integrals of station `s`: z_e = `z`(u, v), head above z_e = 0 `l1`(u, v), below
+    /// `l1` + `hz`·`z`.
+    #[inline(always)]
+    fn station(&self, s: usize, z: Affine, l1: Affine, hz: f64) -> StationIntegrals {
+        let l2 = Affine {
+            a0: l1.a0 + hz * z.a0,
+            au: l1.au + hz * z.au,
+            av: l1.av + hz * z.av,
+        };
+        // Origins of the closing-line chains: the kink c (z_e = 0 ∩ L₁ = 0) when it is near the
+        // section, else the foot of each line nearest to the section (then no chain passes
+        // through c and each line's crossings sum to zero, so any origin on it is exact).
+        let det = z.au * l1.av - z.av * l1.au;
+        let c = if det != 0.0 {
+            let cu = (-z.a0 * l1.av + z.av * l1.a0) / det;
+            let cv = (-z.au * l1.a0 + l1.au * z.a0) / det;
+            (cu.abs() + (cv - self.v_ref).abs() < self.far_m).then_some((cu, cv))
+        } else {
+            None
+        };
+        let (o1, o2, oz) = match c {
+            Some(c) => (c, c, c),
+            None => (
+                l1.foot(0.0, self.v_ref),
+                l2.foot(0.0, self.v_ref),
+                z.foot(0.0, self.v_ref),
+            ),
+        };
+        let mut acc = StationIntegrals::default();
+        let (lo, hi) = (self.start[s], self.start[s + 1]);
+        let (us, vs) = (&self.u[lo..hi], &self.v[lo..hi]);
+        let n = us.len();
+        let mut pa = (us[n - 1], vs[n - 1]);
+        let mut za = z.at(pa.0, pa.1);
+        let mut fa1 = l1.at(pa.0, pa.1);
+        for (&u, &v) in us.iter().zip(vs) {
+            let pb = (u, v);
+            let zb = z.at(u, v);
+            let fb1 = l1.at(u, v);
+            let (a_lo, b_lo) = (za < 0.0, zb < 0.0);
+            if a_lo == b_lo {
+                if a_lo {
+                    let (fa, fb) = (fa1 + hz * za, fb1 + hz * zb);
+                    sub_edge(&mut acc, pa, pb, fa, fb, true, o2);
+                } else {
+                    sub_edge(&mut acc, pa, pb, fa1, fb1, false, o1);
+                }
+            } else {
+                // Split at z_e = 0, where L₁ = L₂.
+                let t = za / (za - zb);
+                let ps = (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1));
+                let fs = fa1 + t * (fb1 - fa1);
+                if a_lo {
+                    sub_edge(&mut acc, pa, ps, fa1 + hz * za, fs, true, o2);
+                    sub_edge(&mut acc, ps, pb, fs, fb1, false, o1);
+                    if fs > 0.0 {
+                        acc.below.seg(oz, ps, -1.0); // leaves the part below z_e = 0
+                    }
+                } else {
+                    sub_edge(&mut acc, pa, ps, fa1, fs, false, o1);
+                    sub_edge(&mut acc, ps, pb, fs, fb1 + hz * zb, true, o2);
+                    if fs > 0.0 {
+                        acc.below.seg(oz, ps, 1.0); // enters it
+                    }
+                }
+            }
+            pa = pb;
+            za = zb;
+            fa1 = fb1;
+        }
+        acc
+    }
+}
+
+/// One straight piece a → b of the contour on one side of z_e = 0 (`below`), head f linear from
+/// `fa` to `fb`; `o` is the closing-line origin of that side's branch.
+#[inline(always)]
+fn sub_edge(
+    acc: &mut StationIntegrals,
+    a: (f64, f64),
+    b: (f64, f64),
+    fa: f64,
+    fb: f64,
+    below: bool,
+    o: (f64, f64),
+) {
+    let (wa, wb) = (fa > 0.0, fb > 0.0);
+    if wa && wb {
+        acc.wet.seg(a, b, 1.0);
+        if below {
+            acc.below.seg(a, b, 1.0);
+        }
+    } else if wa || wb {
+        let t = fa / (fa - fb);
+        let m = (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+        // Wet part, then the crossing: leaving (−) or entering (+) the wet region, the closing
+        // line contributes its chain from o to the crossing.
+        let (p, q, sign) = if wa { (a, m, -1.0) } else { (m, b, 1.0) };
+        acc.wet.seg(p, q, 1.0);
+        acc.wet.seg(o, m, sign);
+        if below {
+            acc.below.seg(p, q, 1.0);
+            acc.below.seg(o, m, sign);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn box_hull(l: f64, b: f64, d: f64) -> Hull {
+        let sec = |x: f64| Section {
+            x_m: x,
+            points: vec![
+                SectionPoint { y_m: 0.0, z_m: 0.0 },
+                SectionPoint {
+                    y_m: 0.5 * b,
+                    z_m: 0.0,
+                },
+                SectionPoint {
+                    y_m: 0.5 * b,
+                    z_m: d,
+                },
+            ],
+        };
+        Hull::from_sections(vec![sec(0.0), sec(l)], d).unwrap()
+    }
+
+    #[test]
+    fn below_equals_wet_in_calm_water() {
+        let hull = box_hull(100.0, 20.0, 12.0);
+        let m = SectionRestoring::new(&hull, 10, 1000.0).unwrap();
+        for heel in [0.0f64, 0.2] {
+            let pose = Pose::from_draft(6.0, 50.0, 0.0, heel);
+            let st = m.z_earth(3, &pose);
+            let l1 = Affine {
+                a0: -st.a0,
+                au: -st.au,
+                av: -st.av,
+            };
+            let r = m.station(3, st, l1, 0.05);
+            assert!((r.wet.a - r.below.a).abs() < 1e-9 && (r.wet.u - r.below.u).abs() < 1e-9);
+            assert!((r.wet.v - r.below.v).abs() < 1e-9);
+            if heel == 0.0 {
+                assert!((r.wet.a - 120.0).abs() < 1e-9 && (r.wet.v - 360.0).abs() < 1e-9);
+            }
+        }
+    }
+}
