@@ -5,6 +5,7 @@
 //! h = 4ζ, with the GM variation from the panel hydrostatics on a wave). S-175, coarse strip
 //! model (21 strips, 20 panels) and short records to keep the tests fast.
 
+use nalgebra::Complex;
 use paroll::damping::LinearQuadratic;
 use paroll::hydrodynamics::Dof;
 use paroll::hydrodynamics::rao::{self, MassProperties, RaoRequest, RollDamping, Waterplane};
@@ -72,9 +73,8 @@ fn run(
     smith: bool,
 ) -> Record {
     let rest = SectionRestoring::new(&ship.hull, 40, ship.rho()).unwrap();
-    let sim = Simulator::new(model, &rest, &cond.pose).unwrap();
-    let drafts = rest.station_drafts_m(&cond.pose);
-    let mut input = WaveInput::new(field, model, rest.stations_x_m(), &drafts, opts.dt_s).unwrap();
+    let sim = Simulator::new(model, &rest, &ship.hull, &cond.pose).unwrap();
+    let mut input = WaveInput::new(field, model, &rest, &cond.pose, opts.dt_s).unwrap();
     if !smith {
         input = input.hydrostatic_only();
     }
@@ -178,10 +178,12 @@ fn roll_decay_matches_the_linear_natural_period_and_damping() {
 
 /// Small regular waves (amplitude 0.1 m, so the non-linear restoring is linear): the steady
 /// heave and pitch in head seas and roll in beam seas equal the frequency-domain RAOs of the
-/// same strip theory. Tolerances: 6 % on amplitudes — the sectional Froude-Krylov model takes
-/// the pressure decay as its mean over the draft (exact for wall-sided sections) where the RAO
-/// integrates e^{kz} on the contour, and the state-space kernels carry their 1–2 % fit error;
-/// 8° on phases.
+/// same strip theory. Tolerance: the complex difference within 4 % of the RAO response, or of
+/// the quasi-static response (a for heave, the wave slope k·a for pitch and roll) where the RAO
+/// is near a cancellation — the sectional Froude-Krylov model takes the pressure decay as the
+/// chord of e^{kz} over the draft (within (kT)²/8) where the RAO integrates e^{kz} on the
+/// contour, and the state-space kernels carry their 1–2 % fit error (measured: heave 0.1–0.8 %,
+/// pitch 1.6–3.1 %, roll 1.2 %; at the roll resonance amplitude 0.3 % and phase 3.9°).
 #[test]
 fn small_regular_waves_match_the_linear_raos() {
     let (ship, cond) = s175();
@@ -201,10 +203,11 @@ fn small_regular_waves_match_the_linear_raos() {
     let dofs = [Dof::Heave, Dof::Roll, Dof::Pitch];
     let a = 0.1;
     for (omega, beta, checks) in [
+        (0.5, 90.0, vec![(0, "heave"), (1, "roll")]),
+        (0.25, 90.0, vec![(0, "heave"), (1, "roll")]),
         (0.55, 180.0, vec![(0usize, "heave"), (2, "pitch")]),
         (0.75, 180.0, vec![(0, "heave"), (2, "pitch")]),
         (w0, 90.0, vec![(1, "roll")]),
-        (0.5, 90.0, vec![(0, "heave"), (1, "roll")]),
     ] {
         let req = RaoRequest {
             omegas: &[omega],
@@ -231,24 +234,38 @@ fn small_regular_waves_match_the_linear_raos() {
                 _ => &rec.pitch_rad,
             };
             let (amp, phase) = harmonic(x, rec.dt_s, omega, periods);
-            // Record time 0 is the end of the ramp: the wave phase there is ω·ramp.
-            let phase = phase + omega * opts.ramp_s;
+            // Record time 0 is the end of the ramp (absolute time `ramp_s`).
+            let phase = phase - omega * opts.ramp_s;
             let lin = p.response[dof];
-            let ratio = amp / (a * lin.norm());
             // RAO phase in e^{iωt} with ζ = cos ωt at G: x = |X| cos(ωt + arg X); the
-            // simulation's wave is cos(k·x_G − ωt) at G.
+            // simulation's wave is cos(ωt − k·x_G·cos β) at G.
             let k = omega * omega / G;
             let xg = cond.cog_m()[0];
-            let expected_phase = lin.arg() - k * xg * beta.to_radians().cos();
-            let dphi = ((phase - expected_phase + PI).rem_euclid(2.0 * PI) - PI).to_degrees();
+            let expected = lin * a * Complex::from_polar(1.0, -k * xg * beta.to_radians().cos());
+            let got = Complex::from_polar(amp, phase);
+            // Scale: the RAO itself, or the quasi-static response (a for heave, the wave slope
+            // k·a for the angles) where the RAO is near a cancellation.
+            let quasi_static = if dof == 0 { a } else { k * a };
+            let err = (got - expected).norm() / expected.norm().max(quasi_static);
+            let at_resonance = (omega - w0).abs() < 1e-12;
+            if at_resonance {
+                // At the roll resonance the phase turns by ~1/ζ per unit of relative frequency:
+                // the 0.4 % between the two natural frequencies (decay test) is ~4° here.
+                let ratio = amp / expected.norm();
+                let dphi = ((phase - expected.arg() + PI).rem_euclid(2.0 * PI) - PI).to_degrees();
+                assert!(
+                    (ratio - 1.0).abs() < 0.04 && dphi.abs() < 6.0,
+                    "{name} at resonance: amplitude ratio {ratio:.4}, phase {dphi:.1}°"
+                );
+                continue;
+            }
             assert!(
-                (ratio - 1.0).abs() < 0.06,
-                "{name} ω {omega:.3} β {beta}: time domain {amp:.4} vs RAO {:.4} (ratio {ratio:.3})",
-                a * lin.norm()
-            );
-            assert!(
-                dphi.abs() < 8.0,
-                "{name} ω {omega:.3} β {beta}: phase off by {dphi:.1}°"
+                err < 0.04,
+                "{name} ω {omega:.3} β {beta}: time domain {amp:.5} ∠{:.1}° vs RAO {:.5} ∠{:.1}° (error {:.1} %)",
+                phase.to_degrees(),
+                expected.norm(),
+                expected.arg().to_degrees(),
+                100.0 * err
             );
         }
     }

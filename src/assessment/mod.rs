@@ -130,13 +130,12 @@ pub fn assess(
         .map(|i| Realization::generate(&spec, opts.seed, i))
         .collect::<Result<_, _>>()?;
     let restoring = SectionRestoring::new(&ship.hull, opts.stations, ship.rho())?;
-    let drafts = restoring.station_drafts_m(&cond.pose);
     let mut warnings = Vec::new();
     let mut cells = Vec::new();
     for &v in &opts.speeds_kn {
         let model = MotionModel::build(ship, cond, kn_to_ms(v), &opts.model)?;
         warnings.extend(model.warnings.iter().cloned());
-        let sim = Simulator::new(&model, &restoring, &cond.pose)?;
+        let sim = Simulator::new(&model, &restoring, &ship.hull, &cond.pose)?;
         let jobs: Vec<(usize, usize)> = (0..opts.headings_deg.len())
             .flat_map(|h| (0..reals.len()).map(move |r| (h, r)))
             .collect();
@@ -145,13 +144,8 @@ pub fn assess(
             .map(|&(h, r)| {
                 let beta = opts.headings_deg[h].to_radians();
                 let field = EncounterField::new(&reals[r], beta, kn_to_ms(v))?;
-                let mut input = WaveInput::new(
-                    &field,
-                    &model,
-                    restoring.stations_x_m(),
-                    &drafts,
-                    opts.simulation.dt_s,
-                )?;
+                let mut input =
+                    WaveInput::new(&field, &model, &restoring, &cond.pose, opts.simulation.dt_s)?;
                 let rec = sim.run(&mut input, hs_m, &opts.simulation)?;
                 let m = statistics::record_abs_maximum(&rec.roll_rad, rec.dt_s)?.abs_max;
                 // A capsized run stopped at the capsize heel: its maximum is at least that.

@@ -85,7 +85,7 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
         &ModelOptions::default(),
     )?;
     let restoring = SectionRestoring::new(&ship.hull, args.stations, ship.rho())?;
-    let sim = Simulator::new(&model, &restoring, &cond.pose)?;
+    let sim = Simulator::new(&model, &restoring, &ship.hull, &cond.pose)?;
     let build_s = t.elapsed().as_secs_f64();
     let real = Realization::generate(&WaveSpec::nr667(args.tz_s)?, 667, 0)?;
     let field = EncounterField::new(
@@ -93,16 +93,16 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
         args.heading_deg.to_radians(),
         kn_to_ms(args.speed_kn),
     )?;
-    let drafts = restoring.station_drafts_m(&cond.pose);
-    let mut input = WaveInput::new(&field, &model, restoring.stations_x_m(), &drafts, args.dt_s)?;
+    let mut input = WaveInput::new(&field, &model, &restoring, &cond.pose, args.dt_s)?;
     // Synthesis alone: every half-step sample of the record.
     let n = (args.duration_s / args.dt_s).round() as u64;
     let mut w = vec![StationWave::default(); input.n_stations()];
+    let mut g = vec![0.0; input.n_stations()];
     let mut d = [0.0; 3];
     let t = Instant::now();
     let mut acc = 0.0;
     for j in 0..=2 * n {
-        input.sample(j, &mut w, &mut d);
+        input.sample(j, &mut w, &mut g, &mut d);
         acc += w[0].eta_m;
     }
     let synth_s = t.elapsed().as_secs_f64();

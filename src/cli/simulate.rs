@@ -120,7 +120,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
     let t0 = Instant::now();
     let model = MotionModel::build(&ship, &cond, speed, &ModelOptions::default())?;
     let restoring = SectionRestoring::new(&ship.hull, args.stations, ship.rho())?;
-    let sim = Simulator::new(&model, &restoring, &cond.pose)?;
+    let sim = Simulator::new(&model, &restoring, &ship.hull, &cond.pose)?;
     let build_s = t0.elapsed().as_secs_f64();
     let (field, hs, sea) = match args.wave_height_m {
         Some(h) => {
@@ -164,8 +164,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
             )
         }
     };
-    let drafts = restoring.station_drafts_m(&cond.pose);
-    let mut input = WaveInput::new(&field, &model, restoring.stations_x_m(), &drafts, args.dt_s)?;
+    let mut input = WaveInput::new(&field, &model, &restoring, &cond.pose, args.dt_s)?;
     let opts = SimulationOptions {
         dt_s: args.dt_s,
         duration_s: args.duration_s,

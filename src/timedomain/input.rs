@@ -11,12 +11,15 @@
 
 use super::TimeDomainError;
 use super::model::MotionModel;
-use super::restoring::StationWave;
+use super::restoring::{SectionRestoring, StationWave, transverse_fit};
+use crate::hydrostatics::Pose;
 use crate::waves::{EncounterField, KinematicsBlock, KinematicsSynth, Precision};
 use nalgebra::Complex;
 
-/// Rows per station: η, ∂η/∂y, ∂η/∂x, mean ∂h/∂z.
-const PER_STATION: usize = 4;
+/// Rows per station: η, ∂η/∂y, ∂η/∂x, mean ∂h/∂z, and the depth gradient of the transverse
+/// slope ∂²h/∂y∂z (chord over the draft, as ∂h/∂z), which the solver applies as a linear
+/// correction (see [`super::simulate`]).
+const PER_STATION: usize = 5;
 
 /// Streaming wave input (unit Hs) at half steps of Δt.
 #[derive(Debug, Clone)]
@@ -30,22 +33,24 @@ pub struct WaveInput {
 }
 
 impl WaveInput {
-    /// Prepares the input of `field` for stations at body x `stations_x_m` with calm-water keel
-    /// depths `station_drafts_m` (for the Smith factor (1 − e^{−kT})/T), and the diffraction of
-    /// `model`, for a solver step `dt_s`.
+    /// Prepares the input of `field` at the stations of `restoring` floating at `pose` (calm
+    /// water: the drafts of the Smith factor (1 − e^{−kT})/T, see
+    /// [`SectionRestoring::station_drafts_m`]), with the transverse least-squares plane of each
+    /// component across each station ([`transverse_fit`]), and the diffraction of `model`, for a
+    /// solver step `dt_s`.
     pub fn new(
         field: &EncounterField,
         model: &MotionModel,
-        stations_x_m: &[f64],
-        station_drafts_m: &[f64],
+        restoring: &SectionRestoring,
+        pose: &Pose,
         dt_s: f64,
     ) -> Result<WaveInput, TimeDomainError> {
+        let stations_x_m = restoring.stations_x_m();
+        let station_drafts_m = restoring.station_drafts_m(pose);
+        let half_breadths = restoring.stations_half_breadth_m();
         let n = stations_x_m.len();
-        if n == 0 || station_drafts_m.len() != n {
-            return Err(TimeDomainError::Input(format!(
-                "wave input: {n} stations and {} drafts",
-                station_drafts_m.len()
-            )));
+        if n == 0 {
+            return Err(TimeDomainError::Input("wave input: no stations".into()));
         }
         let xg = model.cog_m[0];
         // Diffraction per component, once (conjugated into the e^{−iωe t} convention, phase
@@ -65,11 +70,12 @@ impl WaveInput {
                 return diff[i][r - PER_STATION * n];
             }
             let s = r / PER_STATION;
+            let (f_mean, f_slope) = transverse_fit(c.ky, half_breadths[s]);
             let phase = Complex::from_polar(1.0, c.kx * stations_x_m[s]);
             match r % PER_STATION {
-                0 => phase,
-                1 => phase * Complex::new(0.0, c.ky),
-                2 => phase * Complex::new(0.0, c.kx),
+                0 => phase * f_mean,
+                1 => phase * Complex::new(0.0, c.ky * f_slope),
+                2 => phase * Complex::new(0.0, c.kx * f_mean),
                 _ => {
                     let t = station_drafts_m[s];
                     let f = if t > 1e-3 {
@@ -77,7 +83,11 @@ impl WaveInput {
                     } else {
                         c.k
                     };
-                    phase * f
+                    if r % PER_STATION == 3 {
+                        phase * (f * f_mean)
+                    } else {
+                        phase * Complex::new(0.0, c.ky * f_slope * f)
+                    }
                 }
             }
         })?
@@ -112,10 +122,17 @@ impl WaveInput {
         self.block = KinematicsBlock::default();
     }
 
-    /// The unit-Hs input at half step `j` (t = j·Δt/2) into `waves` (one per station) and the
+    /// The unit-Hs input at half step `j` (t = j·Δt/2) into `waves` (one per station), the
+    /// depth gradient of the transverse slope into `slope_dz` (one per station, 1/m) and the
     /// diffraction forces `[heave N, roll N·m, pitch N·m]` per m of Hs. `j` must not decrease
     /// between calls (streaming); after [`rewind`](Self::rewind) it starts again from 0.
-    pub fn sample(&mut self, j: u64, waves: &mut [StationWave], diffraction: &mut [f64; 3]) {
+    pub fn sample(
+        &mut self,
+        j: u64,
+        waves: &mut [StationWave],
+        slope_dz: &mut [f64],
+        diffraction: &mut [f64; 3],
+    ) {
         let inside = |b: &KinematicsBlock| {
             b.n_steps > 0 && j >= b.first_step && j < b.first_step + b.n_steps as u64
         };
@@ -131,6 +148,13 @@ impl WaveInput {
                 deta_dy: r[1],
                 deta_dx: r[2],
                 dhead_dz: if self.smith { r[3] } else { 0.0 },
+            };
+        }
+        for (s, g) in slope_dz.iter_mut().enumerate().take(self.n_stations) {
+            *g = if self.smith {
+                row[PER_STATION * s + 4]
+            } else {
+                0.0
             };
         }
         let d = &row[PER_STATION * self.n_stations..];

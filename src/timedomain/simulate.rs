@@ -13,6 +13,7 @@ use super::TimeDomainError;
 use super::input::WaveInput;
 use super::model::MotionModel;
 use super::restoring::{PressureLoad, SectionRestoring, StationWave};
+use crate::geometry::Hull;
 use crate::hydrostatics::Pose;
 use crate::units::G;
 use nalgebra::{Matrix2, Vector2, Vector3};
@@ -147,10 +148,65 @@ pub struct Record {
     pub capsized_at_s: Option<f64>,
 }
 
+/// Per-station integrals of the calm wetted section (earth frame at the equilibrium, upright)
+/// for the linear correction of the transverse pressure gradient's decay with depth: the planar
+/// head of [`super::restoring`] keeps ∂h/∂y = ∂η/∂y at every depth, where linear theory has
+/// ∂η/∂y·e^{kz}. The difference, taken as q = g·y·z below the calm level (g = ∂²h/∂y∂z, the
+/// chord of the decay over the draft, zero at z = 0 so the closing of the wetted region is not
+/// touched), gives per unit length f_y = −ρg·g·∫z dA and m_x = −ρg·g·∫(y² − z²) dA on the
+/// mean wetted section. Without it the roll excitation of a low-GM ship in beam seas is tens of
+/// per cent too high (the lateral-force lever partly cancels the waterplane term, as in GM).
+#[derive(Debug, Clone)]
+struct TransverseDecay {
+    /// ∫ z dA · Δx, m⁴ (earth z, negative).
+    sz_dx: Vec<f64>,
+    /// ∫ (y² − z²) dA · Δx, m⁵.
+    j_dx: Vec<f64>,
+}
+
+impl TransverseDecay {
+    fn new(hull: &Hull, restoring: &SectionRestoring, pose: &Pose) -> TransverseDecay {
+        let xs = restoring.stations_x_m();
+        let dx = restoring.stations_dx_m();
+        let mut sz_dx = Vec::with_capacity(xs.len());
+        let mut j_dx = Vec::with_capacity(xs.len());
+        for (&x, &w) in xs.iter().zip(dx) {
+            let t = pose.draft_at(x);
+            let (mut sz, mut j) = (0.0, 0.0);
+            if let Some(sec) = hull.section_at(x) {
+                let (z0, z1) = (sec.keel_z_m(), t.min(sec.top_z_m()));
+                let n = 64;
+                if z1 > z0 {
+                    let h = (z1 - z0) / n as f64;
+                    for k in 0..=n {
+                        let zb = z0 + h * k as f64;
+                        let wk = if k == 0 || k == n {
+                            1.0
+                        } else if k % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        } * h
+                            / 3.0;
+                        let y = sec.half_breadth_at(zb);
+                        let ze = zb - t;
+                        sz += wk * 2.0 * y * ze;
+                        j += wk * (2.0 * y * y * y / 3.0 - 2.0 * y * ze * ze);
+                    }
+                }
+            }
+            sz_dx.push(sz * w);
+            j_dx.push(j * w);
+        }
+        TransverseDecay { sz_dx, j_dx }
+    }
+}
+
 /// The integrator for one model, one restoring model and one wave input; reusable over Hs.
 pub struct Simulator<'a> {
     model: &'a MotionModel,
     restoring: &'a SectionRestoring,
+    decay: TransverseDecay,
     eq: Equilibrium,
     /// Flattened filters: (row, col, order, offset, A row-major, B, C).
     filters: Vec<Filter>,
@@ -194,13 +250,20 @@ impl Filter {
 const MOTION: usize = 6;
 
 impl<'a> Simulator<'a> {
-    /// Prepares the integration; finds the calm-water equilibrium from the condition's `start`.
+    /// Prepares the integration for the ship of `hull`; finds the calm-water equilibrium from the
+    /// condition's `start`.
     pub fn new(
         model: &'a MotionModel,
         restoring: &'a SectionRestoring,
+        hull: &Hull,
         start: &Pose,
     ) -> Result<Simulator<'a>, TimeDomainError> {
         let eq = equilibrium(model, restoring, start)?;
+        let decay = TransverseDecay::new(
+            hull,
+            restoring,
+            &pose_of(model.cog_m, eq.zg_earth_m, 0.0, eq.trim_rad),
+        );
         let mut offset = MOTION;
         let mut filters = Vec::new();
         let flat = |f: &super::model::RadiationFilter, offset: usize| {
@@ -233,6 +296,7 @@ impl<'a> Simulator<'a> {
         Ok(Simulator {
             model,
             restoring,
+            decay,
             eq,
             filters,
             speed,
@@ -257,6 +321,7 @@ impl<'a> Simulator<'a> {
         y: &[f64],
         dy: &mut [f64],
         waves: &[StationWave],
+        slope_dz: &[f64],
         diffraction: &[f64; 3],
         scale: f64,
         scaled: &mut [StationWave],
@@ -278,6 +343,15 @@ impl<'a> Simulator<'a> {
         }
         let load = self.restoring.load(&pose, scaled);
         let mut f = about_g(&load, &pose, m.cog_m, m.mass_kg * G);
+        // Linear correction for the decay of the transverse gradient with depth (see
+        // `TransverseDecay`), roll moment about G (G at earth height zg: + zg·F_y).
+        let rho_g = m.strips.rho_kg_m3 * G;
+        let (mut fy, mut mx) = (0.0, 0.0);
+        for ((g, sz), j) in slope_dz.iter().zip(&self.decay.sz_dx).zip(&self.decay.j_dx) {
+            fy -= rho_g * g * scale * sz;
+            mx -= rho_g * g * scale * j;
+        }
+        f[1] += mx + (self.eq.zg_earth_m + y[0]) * fy;
         for (fi, d) in f.iter_mut().zip(diffraction) {
             *fi += d * scale;
         }
@@ -349,6 +423,7 @@ impl<'a> Simulator<'a> {
             vec![StationWave::default(); ns],
             vec![StationWave::default(); ns],
         ];
+        let mut g = [vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]];
         let mut d = [[0.0; 3]; 3];
         let mut scaled = vec![StationWave::default(); ns];
         let ramp_steps = (opts.ramp_s / dt).round() as u64;
@@ -365,7 +440,7 @@ impl<'a> Simulator<'a> {
                 0.5 * (1.0 - (std::f64::consts::PI * t / opts.ramp_s).cos())
             }
         };
-        input.sample(0, &mut w[0], &mut d[0]);
+        input.sample(0, &mut w[0], &mut g[0], &mut d[0]);
         for step in 0..total {
             let t = step as f64 * dt;
             if step >= ramp_steps && (step - ramp_steps).is_multiple_of(every as u64) {
@@ -374,30 +449,31 @@ impl<'a> Simulator<'a> {
                 rec.pitch_rad.push(y[2]);
             }
             let j = 2 * step;
-            input.sample(j + 1, &mut w[1], &mut d[1]);
-            input.sample(j + 2, &mut w[2], &mut d[2]);
+            input.sample(j + 1, &mut w[1], &mut g[1], &mut d[1]);
+            input.sample(j + 2, &mut w[2], &mut g[2], &mut d[2]);
             let (s0, s1, s2) = (
                 hs_m * ramp(t),
                 hs_m * ramp(t + 0.5 * dt),
                 hs_m * ramp(t + dt),
             );
-            self.rhs(&y, &mut k1, &w[0], &d[0], s0, &mut scaled);
+            self.rhs(&y, &mut k1, &w[0], &g[0], &d[0], s0, &mut scaled);
             for i in 0..n {
                 tmp[i] = y[i] + 0.5 * dt * k1[i];
             }
-            self.rhs(&tmp, &mut k2, &w[1], &d[1], s1, &mut scaled);
+            self.rhs(&tmp, &mut k2, &w[1], &g[1], &d[1], s1, &mut scaled);
             for i in 0..n {
                 tmp[i] = y[i] + 0.5 * dt * k2[i];
             }
-            self.rhs(&tmp, &mut k3, &w[1], &d[1], s1, &mut scaled);
+            self.rhs(&tmp, &mut k3, &w[1], &g[1], &d[1], s1, &mut scaled);
             for i in 0..n {
                 tmp[i] = y[i] + dt * k3[i];
             }
-            self.rhs(&tmp, &mut k4, &w[2], &d[2], s2, &mut scaled);
+            self.rhs(&tmp, &mut k4, &w[2], &g[2], &d[2], s2, &mut scaled);
             for i in 0..n {
                 y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
             w.swap(0, 2);
+            g.swap(0, 2);
             d.swap(0, 2);
             if !y.iter().all(|v| v.is_finite()) {
                 return Err(TimeDomainError::Diverged(format!(
