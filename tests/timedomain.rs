@@ -8,7 +8,9 @@
 use nalgebra::Complex;
 use paroll::damping::LinearQuadratic;
 use paroll::hydrodynamics::Dof;
-use paroll::hydrodynamics::rao::{self, MassProperties, RaoRequest, RollDamping, Waterplane};
+use paroll::hydrodynamics::rao::{
+    self, HydroSource, MassProperties, RaoRequest, RollDamping, Waterplane,
+};
 use paroll::hydrodynamics::strip::StripOptions;
 use paroll::hydrostatics::{Wave, gm_on_wave};
 use paroll::ship::{Condition, Ship};
@@ -266,6 +268,127 @@ fn small_regular_waves_match_the_linear_raos() {
                 expected.norm(),
                 expected.arg().to_degrees(),
                 100.0 * err
+            );
+        }
+    }
+}
+
+/// The strip model with the speed terms the time-domain model carries: STF without the
+/// U²/ωe²·(A33(ωe) − A33∞) part of A55 and the U²/ωe²·B33(ωe) part of B55.
+struct TimeDomainStf<'a>(&'a paroll::hydrodynamics::strip::StripModel);
+
+impl rao::HydroSource for TimeDomainStf<'_> {
+    fn describe(&self) -> String {
+        "STF as in the time domain".into()
+    }
+    fn has_dof(&self, dof: Dof) -> bool {
+        self.0.has_dof(dof)
+    }
+    fn radiation_for_natural(
+        &self,
+        omega_e: f64,
+        dofs: &[Dof],
+    ) -> Result<(nalgebra::DMatrix<f64>, nalgebra::DMatrix<f64>), paroll::hydrodynamics::HydroError>
+    {
+        self.0.radiation_for_natural(omega_e, dofs)
+    }
+    fn at(
+        &self,
+        omega: f64,
+        omega_e: f64,
+        heading_rad: f64,
+        speed_ms: f64,
+        dofs: &[Dof],
+    ) -> Result<
+        (
+            nalgebra::DMatrix<f64>,
+            nalgebra::DMatrix<f64>,
+            paroll::hydrodynamics::excitation::ExcitationPoint,
+        ),
+        paroll::hydrodynamics::HydroError,
+    > {
+        use paroll::hydrodynamics::sectional::Frequency;
+        let (mut a, mut b, ex) = self.0.at(omega, omega_e, heading_rad, speed_ms, dofs)?;
+        let (a0, b0) = self.0.radiation_for_natural(omega_e, &[Dof::Heave])?;
+        let sols = self.0.solve_sections(Frequency::Infinite)?;
+        let (ainf, _) = self.0.assemble(&sols, f64::INFINITY, 0.0, &[Dof::Heave]);
+        let (Some(i), u2) = (
+            dofs.iter().position(|d| *d == Dof::Pitch),
+            speed_ms * speed_ms / (omega_e * omega_e),
+        ) else {
+            return Ok((a, b, ex));
+        };
+        a[(i, i)] -= u2 * (a0[(0, 0)] - ainf[(0, 0)]);
+        b[(i, i)] -= u2 * b0[(0, 0)];
+        Ok((a, b, ex))
+    }
+}
+
+/// At 20 kn (Fn 0.25) in small head waves, heave and pitch near the heave-pitch resonance at
+/// speed and below it. The time-domain model carries the STF speed terms to first order in U
+/// with the heave kernel, and U²·A33∞ (see `timedomain::model`); the U²/ωe² frequency-dependent
+/// parts of A55 and B55 have no causal kernel and are left out. So the simulation is checked
+/// against the frequency-domain solution of exactly those equations (6 %: as at zero speed plus
+/// the speed terms' use of the K33 fit through ∫K33·x, its low-frequency part C·A⁻¹, which
+/// carries more of the fit's error; measured 1.5–5.0 %), and the effect of the omitted terms is measured against full STF (3–11 % of the
+/// RAO here, largest on pitch below the resonance; bound 12 %).
+#[test]
+fn small_head_waves_at_speed_match_the_linear_raos() {
+    let (ship, cond) = s175();
+    let u = paroll::units::kn_to_ms(20.0);
+    let model = MotionModel::build(&ship, &cond, u, &options(0.0)).unwrap();
+    let mp = MassProperties::of_condition(&cond);
+    let wp = Waterplane::of_strips(&model.strips);
+    let nat = rao::natural_frequencies(&model.strips, &mp, &wp).unwrap();
+    let dofs = [Dof::Heave, Dof::Roll, Dof::Pitch];
+    let damping = RollDamping::Ratio { ratio: 0.0 };
+    let a = 0.1;
+    for omega in [0.4, 0.5, 0.6] {
+        let req = RaoRequest {
+            omegas: &[omega],
+            heading_deg: 180.0,
+            speed_ms: u,
+            dofs: &dofs,
+        };
+        let full = rao::solve(&model.strips, &mp, &wp, &nat, &req, &damping).unwrap();
+        let td = TimeDomainStf(&model.strips);
+        let r = rao::solve(&td, &mp, &wp, &nat, &req, &damping).unwrap();
+        let p = &r.points[0];
+        let we = p.omega_e_rad_s;
+        let k = omega * omega / G;
+        let mut field = regular(omega, 180.0);
+        field.components[0].omega_e = we;
+        field.speed_ms = u;
+        let periods = 8.0;
+        let opts = SimulationOptions {
+            dt_s: 0.1,
+            duration_s: 150.0 + periods * 2.0 * PI / we,
+            ramp_s: 30.0,
+            initial_heel_rad: 0.0,
+            ..SimulationOptions::default()
+        };
+        let rec = run(&model, &ship, &cond, &field, a, &opts, true);
+        for (dof, name, x) in [
+            (0usize, "heave", &rec.heave_m),
+            (2, "pitch", &rec.pitch_rad),
+        ] {
+            let (amp, phase) = harmonic(x, rec.dt_s, we, periods);
+            let phase = phase - we * opts.ramp_s;
+            let xg = cond.cog_m()[0];
+            let expected = p.response[dof] * a * Complex::from_polar(1.0, k * xg);
+            let got = Complex::from_polar(amp, phase);
+            let err = (got - expected).norm() / expected.norm();
+            let stf = full.points[0].response[dof] * a * Complex::from_polar(1.0, k * xg);
+            let omitted = (stf - expected).norm() / stf.norm();
+            assert!(
+                err < 0.06,
+                "{name} at 20 kn, ω {omega}: time domain vs its own linear equations {:.1} %",
+                100.0 * err
+            );
+            assert!(
+                omitted < 0.12,
+                "{name} at 20 kn, ω {omega}: the omitted U² terms change the RAO by {:.1} %",
+                100.0 * omitted
             );
         }
     }
