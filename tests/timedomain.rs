@@ -8,9 +8,7 @@
 use nalgebra::Complex;
 use paroll::damping::LinearQuadratic;
 use paroll::hydrodynamics::Dof;
-use paroll::hydrodynamics::rao::{
-    self, HydroSource, MassProperties, RaoRequest, RollDamping, Waterplane,
-};
+use paroll::hydrodynamics::rao::{self, MassProperties, RaoRequest, RollDamping, Waterplane};
 use paroll::hydrodynamics::strip::StripOptions;
 use paroll::hydrostatics::{Wave, gm_on_wave};
 use paroll::ship::{Condition, Ship};
