@@ -159,6 +159,9 @@ pub fn transverse_fit(ky_rad_m: f64, half_breadth_m: f64) -> (f64, f64) {
     }
 }
 
+/// Height bins per station for finding the waterline band of its vertices.
+const BINS: usize = 64;
+
 /// Relative tolerance of the section simplification, fraction of the largest half-breadth.
 const SIMPLIFY_REL: f64 = 2e-4;
 
@@ -177,6 +180,19 @@ pub struct SectionRestoring {
     u: Vec<f64>,
     /// Body z of the polygon vertices, m.
     v: Vec<f64>,
+    /// Prefix sums over each station of the Green's-theorem terms (area, ∫u dA, ∫v dA) of its
+    /// edges, the edge k running from vertex k − 1 (the station's last for k = 0) to vertex k:
+    /// entry k is the sum over edges 0..=k, m², m³, m³.
+    edge: Vec<[f64; 3]>,
+    /// Local index of each station's first starboard vertex: the port half [0, m) rises from the
+    /// keel (v non-decreasing), the starboard half [m, n) comes down to it (v non-increasing).
+    port_end: Vec<usize>,
+    /// Lowest vertex height of each station, m, and the inverse of its height-bin size, 1/m.
+    v_bins: Vec<(f64, f64)>,
+    /// Per station, `BINS + 1` entries: the first port vertex with v ≥ v_min + g·h.
+    bins_port: Vec<u32>,
+    /// Per station, `BINS + 1` entries: the first starboard vertex with v < v_min + g·h.
+    bins_stbd: Vec<u32>,
     /// Reference point height (mid-depth) for the closing-line origins, m.
     v_ref: f64,
     /// Distance beyond which the kink of the closing line counts as far from a section, m.
@@ -201,8 +217,9 @@ impl Moments {
         let (pu, pv) = p;
         let (qu, qv) = q;
         self.a += sign * 0.5 * (pu * qv - pv * qu);
-        self.u += sign * (qv - pv) * (pu * pu + pu * qu + qu * qu) / 6.0;
-        self.v -= sign * (qu - pu) * (pv * pv + pv * qv + qv * qv) / 6.0;
+        const SIXTH: f64 = 1.0 / 6.0;
+        self.u += sign * SIXTH * (qv - pv) * (pu * pu + pu * qu + qu * qu);
+        self.v -= sign * SIXTH * (qu - pu) * (pv * pv + pv * qv + qv * qv);
     }
 }
 
@@ -322,6 +339,11 @@ impl SectionRestoring {
             start: vec![0],
             u: Vec::new(),
             v: Vec::new(),
+            edge: Vec::new(),
+            port_end: Vec::with_capacity(n_stations),
+            v_bins: Vec::with_capacity(n_stations),
+            bins_port: Vec::with_capacity(n_stations * (BINS + 1)),
+            bins_stbd: Vec::with_capacity(n_stations * (BINS + 1)),
             v_ref: 0.5 * (z_lo + z_hi),
             far_m: 1e3 * size,
             rho_g: rho_kg_m3 * G,
@@ -342,6 +364,32 @@ impl SectionRestoring {
                 }
                 model.u.push(-p.y_m);
                 model.v.push(p.z_m);
+            }
+            let first = model.start[model.start.len() - 1];
+            let last = model.u.len() - 1;
+            let m = half.len();
+            let vs = &model.v[first..];
+            let v_min = vs.iter().copied().fold(f64::INFINITY, f64::min);
+            let v_max = vs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            let h = ((v_max - v_min) / BINS as f64).max(1e-9);
+            for g in 0..=BINS {
+                let t = v_min + g as f64 * h;
+                model
+                    .bins_port
+                    .push(vs[..m].partition_point(|&v| v < t) as u32);
+                model
+                    .bins_stbd
+                    .push((m + vs[m..].partition_point(|&v| v >= t)) as u32);
+            }
+            model.port_end.push(m);
+            model.v_bins.push((v_min, 1.0 / h));
+            let mut prev = (model.u[last], model.v[last]);
+            let mut m = Moments::default();
+            for k in first..=last {
+                let p = (model.u[k], model.v[k]);
+                m.seg(prev, p, 1.0);
+                model.edge.push([m.a, m.u, m.v]);
+                prev = p;
             }
             model.x_m.push(x);
             model.dx_m.push(dx);
@@ -504,6 +552,82 @@ impl SectionRestoring {
         }
     }
 
+    /// Local vertex indices [b0, b1, b2, b3, n] of station `s` splitting its polygon into: sure
+    /// below z_e = 0 and wet [0, b0), the port waterline band [b0, b1), sure above and dry
+    /// [b1, b2), the starboard band [b2, b3), sure below and wet [b3, n). "Sure" from bounds of
+    /// the affine functions over each half's breadth (|u| ≤ b) at the vertex height v, with a
+    /// margin far above rounding; everything is a band when a bound does not apply.
+    #[inline(always)]
+    fn bands(&self, s: usize, z: Affine, l1: Affine, l2: Affine) -> [usize; 5] {
+        let (lo, hi) = (self.start[s], self.start[s + 1]);
+        let n = hi - lo;
+        let m = self.port_end[s];
+        let b = self.half_breadth_m[s];
+        const MARGIN: f64 = 1e-7;
+        // Heights below which a vertex of the half with u in [u0, u1] is surely class 3, and
+        // above which surely class 0.
+        let ok = z.av > 0.0 && l1.av < 0.0 && l2.av < 0.0;
+        let (rz, r1, r2) = (1.0 / z.av, -1.0 / l1.av, -1.0 / l2.av);
+        let limits = |u0: f64, u1: f64| -> (f64, f64) {
+            if !ok {
+                return (f64::NEG_INFINITY, f64::INFINITY);
+            }
+            let range = |a: f64| {
+                let (p, q) = (a * u0, a * u1);
+                (p.min(q), p.max(q))
+            };
+            let (zmin, zmax) = range(z.au);
+            let (l2min, _) = range(l2.au);
+            let (_, l1max) = range(l1.au);
+            let below = ((-z.a0 - zmax) * rz).min((l2.a0 + l2min) * r2);
+            let above = ((-z.a0 - zmin) * rz).max((l1.a0 + l1max) * r1);
+            (below - MARGIN, above + MARGIN)
+        };
+        let (v_min, inv_h) = self.v_bins[s];
+        let bins = s * (BINS + 1);
+        // Bin g has its lower edge at v_min + g·h. The look-ups round so that the sure ranges
+        // only shrink (a few more vertices classified one by one, never one misclassified).
+        let floor_bin = |t: f64| -> usize {
+            let g = (t - v_min) * inv_h;
+            if g > 0.0 {
+                // Truncation is the floor for positive g; saturates for huge g.
+                (g as usize).min(BINS + 1)
+            } else {
+                0
+            }
+        };
+        let port_bin = |g: usize| {
+            if g > BINS {
+                m
+            } else {
+                self.bins_port[bins + g] as usize
+            }
+        };
+        let stbd_bin = |g: usize| {
+            if g > BINS {
+                m
+            } else {
+                self.bins_stbd[bins + g] as usize
+            }
+        };
+        let (port_below, port_above) = limits(0.0, b);
+        let (stbd_below, stbd_above) = limits(-b, 0.0);
+        // [0, b0): port vertices below a bin edge at or under the limit, v < limit.
+        let b0 = port_bin(floor_bin(port_below));
+        // [b1, m): port vertices at or above a bin edge strictly over the limit.
+        let b1 = port_bin(floor_bin(port_above) + 1).max(b0);
+        // [m, b2): starboard vertices at or above a bin edge strictly over the limit.
+        let b2 = stbd_bin(floor_bin(stbd_above) + 1).max(b1);
+        // [b3, n): starboard vertices below a bin edge at or under the limit (none if the limit
+        // is under the lowest edge).
+        let b3 = if stbd_below > v_min {
+            stbd_bin(floor_bin(stbd_below)).max(b2)
+        } else {
+            n
+        };
+        [b0, b1, b2, b3, n]
+    }
+
     /// Wet integrals of station `s`: z_e = `z`(u, v), head above z_e = 0 `l1`(u, v), below
     /// `l1` + `hz`·`z`.
     #[inline(always)]
@@ -513,68 +637,173 @@ impl SectionRestoring {
             au: l1.au + hz * z.au,
             av: l1.av + hz * z.av,
         };
-        // Origins of the closing-line chains: the kink c (z_e = 0 ∩ L₁ = 0) when it is near the
-        // section, else the foot of each line nearest to the section (then no chain passes
-        // through c and each line's crossings sum to zero, so any origin on it is exact).
+        let (lo, hi) = (self.start[s], self.start[s + 1]);
+        let (us, vs, es) = (&self.u[lo..hi], &self.v[lo..hi], &self.edge[lo..hi]);
+        let n = us.len();
+        // Edges whose two ends are in the same class (same side of z_e = 0, both wet or both
+        // dry) lie wholly in it (the head is linear along them): runs of them are summed from
+        // the precomputed prefix sums of the edge terms, so the loop only classifies vertices.
+        // Only the few edges that change class (at the waterline) are clipped.
+        let class = |u: f64, v: f64| -> (u8, f64, f64) {
+            let zb = z.at(u, v);
+            let f1 = l1.at(u, v);
+            // P = L₁ + h_z·min(z_e, 0), branch-free.
+            let wet = f1 + hz * zb.min(0.0) > 0.0;
+            (((zb < 0.0) as u8) << 1 | wet as u8, zb, f1)
+        };
+        let prefix = |k: usize| if k == 0 { [0.0; 3] } else { es[k - 1] };
+        let [b0, b1, b2, b3, b4] = self.bands(s, z, l1, l2);
+        let mut sums = [[0.0; 3]; 4];
+        let mut cut = Cut::default();
+        let mut pa = (us[n - 1], vs[n - 1]);
+        let (mut ca, mut za, mut fa1) = class(pa.0, pa.1);
+        let mut run = 0; // first edge of the current run (edge k ends at vertex k)
+        // Vertices [0, b0) and [b3, n) are surely below z_e = 0 and wet (class 3), [b1, b2)
+        // surely above and dry (class 0): only their first vertex can start a new class. The
+        // bands [b0, b1) and [b2, b3) around the waterline are classified vertex by vertex.
+        let segments = [
+            (0, b0, Some(3u8)),
+            (b0, b1, None),
+            (b1, b2, Some(0)),
+            (b2, b3, None),
+            (b3, b4, Some(3)),
+        ];
+        for (first, end, sure) in segments {
+            if first >= end {
+                continue;
+            }
+            let scan = match sure {
+                Some(c) => {
+                    let pb = (us[first], vs[first]);
+                    if c != ca {
+                        let (_, zb, fb1) = class(pb.0, pb.1);
+                        let (p0, p1) = (prefix(run), prefix(first));
+                        let sum = &mut sums[ca as usize];
+                        for j in 0..3 {
+                            sum[j] += p1[j] - p0[j];
+                        }
+                        cut.edge(self, (z, l1, l2, hz), pa, pb, za, zb, fa1, fb1);
+                        run = first + 1;
+                        ca = c;
+                    }
+                    // Jump to the segment's last vertex.
+                    let k = end - 1;
+                    pa = (us[k], vs[k]);
+                    za = z.at(pa.0, pa.1);
+                    fa1 = l1.at(pa.0, pa.1);
+                    first..first
+                }
+                None => first..end,
+            };
+            for k in scan {
+                let pb = (us[k], vs[k]);
+                let (cb, zb, fb1) = class(pb.0, pb.1);
+                if cb != ca {
+                    let (p0, p1) = (prefix(run), prefix(k));
+                    let sum = &mut sums[ca as usize];
+                    for j in 0..3 {
+                        sum[j] += p1[j] - p0[j];
+                    }
+                    cut.edge(self, (z, l1, l2, hz), pa, pb, za, zb, fa1, fb1);
+                    run = k + 1;
+                }
+                pa = pb;
+                ca = cb;
+                za = zb;
+                fa1 = fb1;
+            }
+        }
+        let (p0, p1) = (prefix(run), prefix(n));
+        for j in 0..3 {
+            sums[ca as usize][j] += p1[j] - p0[j];
+        }
+        // Classes: bit 1 below z_e = 0, bit 0 wet.
+        let (below, above) = (sums[3], sums[1]);
+        let mut r = cut.acc;
+        r.below.a += below[0];
+        r.below.u += below[1];
+        r.below.v += below[2];
+        r.wet.a += below[0] + above[0];
+        r.wet.u += below[1] + above[1];
+        r.wet.v += below[2] + above[2];
+        r
+    }
+}
+
+/// The clipped edges of one station: their integrals and the closing-line origins (computed at
+/// the first clipped edge).
+#[derive(Debug, Default)]
+struct Cut {
+    acc: StationIntegrals,
+    /// Origins of the chains on L₁ = 0, L₂ = 0 and z_e = 0.
+    origins: Option<[(f64, f64); 3]>,
+}
+
+impl Cut {
+    /// Origins of the closing-line chains: the kink c (z_e = 0 ∩ L₁ = 0) when it is near the
+    /// section, else the foot of each line nearest to the section (then no chain passes through
+    /// c and each line's crossings sum to zero, so any origin on it is exact).
+    fn origins(model: &SectionRestoring, z: Affine, l1: Affine, l2: Affine) -> [(f64, f64); 3] {
         let det = z.au * l1.av - z.av * l1.au;
-        let c = if det != 0.0 {
+        if det != 0.0 {
             let cu = (-z.a0 * l1.av + z.av * l1.a0) / det;
             let cv = (-z.au * l1.a0 + l1.au * z.a0) / det;
-            (cu.abs() + (cv - self.v_ref).abs() < self.far_m).then_some((cu, cv))
+            if cu.abs() + (cv - model.v_ref).abs() < model.far_m {
+                return [(cu, cv); 3];
+            }
+        }
+        [
+            l1.foot(0.0, model.v_ref),
+            l2.foot(0.0, model.v_ref),
+            z.foot(0.0, model.v_ref),
+        ]
+    }
+
+    /// Edge a → b that changes class: split at z_e = 0 if it crosses it (there L₁ = L₂), and
+    /// clip each piece where its head vanishes.
+    #[cold]
+    #[inline(never)]
+    #[allow(clippy::too_many_arguments)]
+    fn edge(
+        &mut self,
+        model: &SectionRestoring,
+        (z, l1, l2, hz): (Affine, Affine, Affine, f64),
+        pa: (f64, f64),
+        pb: (f64, f64),
+        za: f64,
+        zb: f64,
+        fa1: f64,
+        fb1: f64,
+    ) {
+        let [o1, o2, oz] = *self
+            .origins
+            .get_or_insert_with(|| Cut::origins(model, z, l1, l2));
+        let acc = &mut self.acc;
+        let (a_lo, b_lo) = (za < 0.0, zb < 0.0);
+        if a_lo == b_lo {
+            if a_lo {
+                sub_edge(acc, pa, pb, fa1 + hz * za, fb1 + hz * zb, true, o2);
+            } else {
+                sub_edge(acc, pa, pb, fa1, fb1, false, o1);
+            }
         } else {
-            None
-        };
-        let (o1, o2, oz) = match c {
-            Some(c) => (c, c, c),
-            None => (
-                l1.foot(0.0, self.v_ref),
-                l2.foot(0.0, self.v_ref),
-                z.foot(0.0, self.v_ref),
-            ),
-        };
-        let mut acc = StationIntegrals::default();
-        let (lo, hi) = (self.start[s], self.start[s + 1]);
-        let (us, vs) = (&self.u[lo..hi], &self.v[lo..hi]);
-        let n = us.len();
-        let mut pa = (us[n - 1], vs[n - 1]);
-        let mut za = z.at(pa.0, pa.1);
-        let mut fa1 = l1.at(pa.0, pa.1);
-        for (&u, &v) in us.iter().zip(vs) {
-            let pb = (u, v);
-            let zb = z.at(u, v);
-            let fb1 = l1.at(u, v);
-            let (a_lo, b_lo) = (za < 0.0, zb < 0.0);
-            if a_lo == b_lo {
-                if a_lo {
-                    let (fa, fb) = (fa1 + hz * za, fb1 + hz * zb);
-                    sub_edge(&mut acc, pa, pb, fa, fb, true, o2);
-                } else {
-                    sub_edge(&mut acc, pa, pb, fa1, fb1, false, o1);
+            let t = za / (za - zb);
+            let ps = (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1));
+            let fs = fa1 + t * (fb1 - fa1);
+            if a_lo {
+                sub_edge(acc, pa, ps, fa1 + hz * za, fs, true, o2);
+                sub_edge(acc, ps, pb, fs, fb1, false, o1);
+                if fs > 0.0 {
+                    acc.below.seg(oz, ps, -1.0); // leaves the part below z_e = 0
                 }
             } else {
-                // Split at z_e = 0, where L₁ = L₂.
-                let t = za / (za - zb);
-                let ps = (pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1));
-                let fs = fa1 + t * (fb1 - fa1);
-                if a_lo {
-                    sub_edge(&mut acc, pa, ps, fa1 + hz * za, fs, true, o2);
-                    sub_edge(&mut acc, ps, pb, fs, fb1, false, o1);
-                    if fs > 0.0 {
-                        acc.below.seg(oz, ps, -1.0); // leaves the part below z_e = 0
-                    }
-                } else {
-                    sub_edge(&mut acc, pa, ps, fa1, fs, false, o1);
-                    sub_edge(&mut acc, ps, pb, fs, fb1 + hz * zb, true, o2);
-                    if fs > 0.0 {
-                        acc.below.seg(oz, ps, 1.0); // enters it
-                    }
+                sub_edge(acc, pa, ps, fa1, fs, false, o1);
+                sub_edge(acc, ps, pb, fs, fb1 + hz * zb, true, o2);
+                if fs > 0.0 {
+                    acc.below.seg(oz, ps, 1.0); // enters it
                 }
             }
-            pa = pb;
-            za = zb;
-            fa1 = fb1;
         }
-        acc
     }
 }
 
@@ -652,5 +881,61 @@ mod tests {
                 assert!((r.wet.a - 120.0).abs() < 1e-9 && (r.wet.v - 360.0).abs() < 1e-9);
             }
         }
+    }
+}
+#[cfg(test)]
+mod bands {
+    use super::*;
+
+    /// The "sure" vertex ranges of [`SectionRestoring::bands`] hold only vertices of the class
+    /// they claim, on a real hull, heeled, trimmed, in calm water and on sloped surfaces.
+    #[test]
+    fn sure_ranges_are_sure() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/config/s175.toml");
+        let ship = crate::ship::Ship::load(std::path::Path::new(path)).unwrap();
+        let m = SectionRestoring::new(&ship.hull, 40, 1025.0).unwrap();
+        let mut scanned = 0;
+        let mut total = 0;
+        for heel in [0.0f64, 10.0, 40.0, -25.0] {
+            for trim in [-2.0f64, 0.0, 1.0] {
+                for (eta, slope, hz) in [(0.0, 0.0, 0.0), (2.0, 0.05, 0.03), (-3.0, -0.08, -0.04)] {
+                    let pose = Pose::from_draft(8.0, 87.5, trim.to_radians(), heel.to_radians());
+                    for s in 0..m.n_stations() {
+                        let z = m.z_earth(s, &pose);
+                        let l1 = Affine {
+                            a0: eta - z.a0,
+                            au: slope - z.au,
+                            av: -z.av,
+                        };
+                        let l2 = Affine {
+                            a0: l1.a0 + hz * z.a0,
+                            au: l1.au + hz * z.au,
+                            av: l1.av + hz * z.av,
+                        };
+                        let b = m.bands(s, z, l1, l2);
+                        let lo = m.start[s];
+                        for k in 0..b[4] {
+                            let (u, v) = (m.u[lo + k], m.v[lo + k]);
+                            let (zv, f) = (z.at(u, v), l1.at(u, v));
+                            let c = ((zv < 0.0) as u8) << 1 | (f + hz * zv.min(0.0) > 0.0) as u8;
+                            let sure = if k < b[0] || k >= b[3] {
+                                Some(3)
+                            } else if k >= b[1] && k < b[2] {
+                                Some(0)
+                            } else {
+                                None
+                            };
+                            if let Some(e) = sure {
+                                assert_eq!(c, e, "heel {heel} trim {trim} station {s} vertex {k}");
+                            }
+                        }
+                        scanned += b[1] - b[0] + b[3] - b[2];
+                        total += b[4];
+                    }
+                }
+            }
+        }
+        // The bands are a minority of the vertices.
+        assert!(scanned * 2 < total, "{scanned} of {total} scanned");
     }
 }

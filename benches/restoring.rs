@@ -1,0 +1,53 @@
+//! Cost of one evaluation of the sectional Froude-Krylov + hydrostatic load
+//! (`timedomain::restoring`, NR 667 Sec 1 [3.1.2]) on the App 3 sample ship at 40 stations: the
+//! operation the time-domain solver repeats at every Runge-Kutta stage (budget: a few µs; the
+//! panel integration of `benches/hydrostatics.rs` takes about a millisecond).
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use paroll::hydrostatics::Pose;
+use paroll::ship::Ship;
+use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+use std::f64::consts::PI;
+use std::hint::black_box;
+use std::path::Path;
+
+fn bench(c: &mut Criterion) {
+    let ship = Ship::load(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/config/nr667-app3.toml"
+    )))
+    .expect("sample ship");
+    let model = SectionRestoring::new(&ship.hull, 40, ship.rho()).expect("model");
+    // A bow-quartering wave of the ship's length, H = L/30, with the Smith gradient.
+    let (l, beta) = (262.0, 150f64.to_radians());
+    let (k, a) = (2.0 * PI / l, 0.5 * l / 30.0);
+    let mut g = c.benchmark_group("restoring");
+    for heel_deg in [0.0f64, 10.0, 30.0] {
+        let pose = Pose::from_draft(12.0, 131.0, 0.5f64.to_radians(), heel_deg.to_radians());
+        let drafts = model.station_drafts_m(&pose);
+        let waves: Vec<StationWave> = model
+            .stations_x_m()
+            .iter()
+            .zip(&drafts)
+            .map(|(&x, &t)| {
+                let (s, c) = (k * beta.cos() * (x - 131.0)).sin_cos();
+                StationWave {
+                    eta_m: a * c,
+                    deta_dx: -a * k * beta.cos() * s,
+                    deta_dy: -a * k * beta.sin() * s,
+                    dhead_dz: a * (1.0 - (-k * t).exp()) / t.max(1e-9) * c,
+                }
+            })
+            .collect();
+        g.bench_function(format!("load_app3_40_stations_heel_{heel_deg}"), |b| {
+            b.iter(|| model.load(black_box(&pose), black_box(&waves)))
+        });
+        g.bench_function(format!("load_calm_app3_40_stations_heel_{heel_deg}"), |b| {
+            b.iter(|| model.load_calm(black_box(&pose)))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
