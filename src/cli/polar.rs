@@ -50,7 +50,7 @@ pub struct PolarArgs {
     #[arg(long, default_value_t = 667)]
     pub seed: u64,
     /// Time step, s.
-    #[arg(long = "dt-s", default_value_t = 0.2)]
+    #[arg(long = "dt-s", default_value_t = 0.25)]
     pub dt_s: f64,
     /// Write the polar plot (SVG and PNG) into this folder.
     #[arg(long)]

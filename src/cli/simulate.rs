@@ -38,9 +38,12 @@ pub struct SimulateArgs {
     /// Significant wave height Hs, m (irregular sea).
     #[arg(long = "hs-m", default_value_t = 5.0)]
     pub hs_m: f64,
-    /// Mean zero-crossing period Tz, s (irregular sea).
-    #[arg(long = "tz-s", default_value_t = 10.5)]
-    pub tz_s: f64,
+    /// Mean zero up-crossing period Tz, s (irregular sea) [10.5].
+    #[arg(long = "tz-s", conflicts_with = "tp_s")]
+    pub tz_s: Option<f64>,
+    /// Peak (modal) period Tp, s, instead of Tz (PM: Tz = Tp/1.4077), as App 3 gives.
+    #[arg(long = "tp-s")]
+    pub tp_s: Option<f64>,
     /// Realization index (0-based; NR 667 asks for 20 per combination).
     #[arg(long, default_value_t = 0)]
     pub realization: u32,
@@ -57,7 +60,7 @@ pub struct SimulateArgs {
     #[arg(long = "duration-s", default_value_t = 3600.0)]
     pub duration_s: f64,
     /// Time step, s.
-    #[arg(long = "dt-s", default_value_t = 0.2)]
+    #[arg(long = "dt-s", default_value_t = 0.25)]
     pub dt_s: f64,
     /// Initial heel (seed of the roll), deg.
     #[arg(long = "initial-heel-deg", default_value_t = 0.5)]
@@ -152,14 +155,19 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
             )
         }
         None => {
-            let spec = WaveSpec::nr667(args.tz_s)?;
+            let tz = match (args.tz_s, args.tp_s) {
+                (_, Some(tp)) => tp / crate::waves::PM_TP_OVER_TZ,
+                (Some(t), None) => t,
+                (None, None) => 10.5,
+            };
+            let spec = WaveSpec::nr667(tz)?;
             let real = Realization::generate(&spec, args.seed, args.realization)?;
             (
                 EncounterField::new(&real, beta, speed)?,
                 args.hs_m,
                 format!(
-                    "PM Hs {} m Tz {} s, cos^8, realization {} (seed {})",
-                    args.hs_m, args.tz_s, args.realization, args.seed
+                    "PM Hs {} m Tz {:.2} s, cos^8, realization {} (seed {})",
+                    args.hs_m, tz, args.realization, args.seed
                 ),
             )
         }

@@ -123,7 +123,7 @@ pub struct SimulationOptions {
 impl Default for SimulationOptions {
     fn default() -> Self {
         SimulationOptions {
-            dt_s: 0.2,
+            dt_s: 0.25,
             duration_s: 3600.0,
             ramp_s: 60.0,
             initial_heel_rad: 0.5f64.to_radians(),
