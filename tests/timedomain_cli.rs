@@ -1,0 +1,128 @@
+//! `paroll simulate` and `paroll polar` end to end on a real ship file: one JSON document with
+//! snake_case keys, record (CSV) and figures written, errors named before any work is done.
+use std::process::Command;
+
+fn paroll(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_paroll"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn simulate_writes_json_csv_and_figure() {
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("rec.csv");
+    let d = dir.path().to_str().unwrap();
+    let out = paroll(&[
+        "simulate",
+        "--ship",
+        "config/s175.toml",
+        "--hs-m",
+        "4",
+        "--tz-s",
+        "9.5",
+        "--heading-deg",
+        "150",
+        "--speed-kn",
+        "10",
+        "--duration-s",
+        "120",
+        "--json",
+        "--csv",
+        csv.to_str().unwrap(),
+        "--plot",
+        d,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let roll = v["max_roll_deg"].as_f64().unwrap();
+    let heave = v["max_heave_m"].as_f64().unwrap();
+    assert!(roll > 0.0 && roll < 30.0, "max roll {roll}");
+    assert!(heave > 0.1 && heave < 4.0, "heave {heave} in Hs 4 m");
+    assert!(v["real_time_factor"].as_f64().unwrap() > 1.0);
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("t_s,heave_m,roll_deg,pitch_deg"));
+    // 120 s at 0.25 s: 480 samples.
+    assert_eq!(lines.count(), 480);
+    assert!(dir.path().join("simulation.png").exists());
+    assert!(dir.path().join("simulation.svg").exists());
+}
+
+#[test]
+fn polar_writes_the_cells_and_the_plot() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let out = paroll(&[
+        "polar",
+        "--ship",
+        "config/s175.toml",
+        "--hs-m",
+        "5",
+        "--tz-s",
+        "9.5",
+        "--realizations",
+        "2",
+        "--duration-s",
+        "60",
+        "--heading-step-deg",
+        "90",
+        "--max-speed-kn",
+        "10",
+        "--speed-step-kn",
+        "10",
+        "--json",
+        "--plot",
+        d,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let cells = v["assessment"]["cells"].as_array().unwrap();
+    assert_eq!(cells.len(), 2 * 3, "2 speeds × 3 headings");
+    for c in cells {
+        let m = c["maxima_deg"].as_array().unwrap();
+        assert_eq!(m.len(), 2);
+        let theta = c["theta_sh_deg"].as_f64().unwrap();
+        let (a, b) = (m[0].as_f64().unwrap(), m[1].as_f64().unwrap());
+        assert!((theta - 0.5 * (a + b)).abs() < 1e-9, "median of two maxima");
+    }
+    let warnings = v["warnings"].as_array().unwrap();
+    assert!(
+        warnings
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("Sec 1 [3.3.1]")),
+        "fewer than 20 realizations is flagged"
+    );
+    assert!(dir.path().join("polar_hs5.0_tz9.50.png").exists());
+}
+
+#[test]
+fn bad_arguments_are_named_before_any_work() {
+    let out = paroll(&[
+        "polar",
+        "--ship",
+        "config/s175.toml",
+        "--hs-m",
+        "-1",
+        "--tz-s",
+        "9.5",
+    ]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("--hs-m"), "{err}");
+    let out = paroll(&["polar", "--ship", "config/s175.toml", "--hs-m", "5"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--tz-s or --tp-s"));
+    let out = paroll(&["simulate", "--ship", "config/s175.toml", "--dt-s", "5"]);
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--dt-s"));
+}
