@@ -482,3 +482,25 @@ fn parametric_roll_onset_follows_the_mathieu_limit() {
         2.0 * h_crit
     );
 }
+
+/// One build serves every speed: `at_speed` gives the model `build` gives at that speed (the
+/// 2-D solutions and kernels are zero-speed; only the speed and the viscous roll damping —
+/// here Ikeda's, with its forward-speed lift part — change).
+#[test]
+fn a_model_at_another_speed_equals_a_fresh_build() {
+    let (ship, cond) = s175();
+    let mut opts = options(0.0);
+    opts.roll_damping = RollDampingChoice::Ship { amplitude_rad: 0.1 };
+    let u = paroll::units::kn_to_ms(15.0);
+    let fresh = MotionModel::build(&ship, &cond, u, &opts).unwrap();
+    let base = MotionModel::build(&ship, &cond, 0.0, &opts).unwrap();
+    let moved = base.at_speed(&ship, &cond, u, &opts).unwrap();
+    assert_eq!(moved.speed_ms, fresh.speed_ms);
+    assert_eq!(moved.roll_damping, fresh.roll_damping);
+    assert!(
+        moved.roll_damping.b1_nms > base.roll_damping.b1_nms,
+        "Ikeda's lift damping grows with speed"
+    );
+    assert_eq!(moved.added_mass_inf, fresh.added_mass_inf);
+    assert_eq!(moved.filters.len(), fresh.filters.len());
+}

@@ -132,8 +132,10 @@ pub fn assess(
     let restoring = SectionRestoring::new(&ship.hull, opts.stations, ship.rho())?;
     let mut warnings = Vec::new();
     let mut cells = Vec::new();
+    // The 2-D solutions and kernels are speed-independent: one build, one model per speed.
+    let base = MotionModel::build(ship, cond, kn_to_ms(opts.speeds_kn[0]), &opts.model)?;
     for &v in &opts.speeds_kn {
-        let model = MotionModel::build(ship, cond, kn_to_ms(v), &opts.model)?;
+        let model = base.at_speed(ship, cond, kn_to_ms(v), &opts.model)?;
         warnings.extend(model.warnings.iter().cloned());
         let sim = Simulator::new(&model, &restoring, &ship.hull, &cond.pose)?;
         let jobs: Vec<(usize, usize)> = (0..opts.headings_deg.len())

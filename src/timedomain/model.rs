@@ -117,6 +117,8 @@ pub struct MotionModel {
     pub roll_damping: LinearQuadratic,
     /// Linear restoring of the condition about G (heave, roll, pitch), for checks.
     pub restoring_linear: Matrix3<f64>,
+    /// Natural frequencies with added mass (strip theory, zero speed), rad/s.
+    pub natural: rao::NaturalFrequencies,
     /// Natural roll frequency with added inertia, rad/s.
     pub natural_roll_rad_s: f64,
     /// The strip model (diffraction, checks).
@@ -242,13 +244,69 @@ impl MotionModel {
         let c = rao::restoring_from(&wp, &mp, &DOFS);
         let restoring_linear = Matrix3::from_fn(|i, j| c[(i, j)]);
         let nat = rao::natural_frequencies(&strips, &mp, &wp)?;
+        let mut model = MotionModel {
+            mass_kg: mass,
+            inertia_kg_m2: inertia,
+            cog_m: cond.cog_m(),
+            added_mass_inf: a_inf,
+            mass_inv,
+            filters,
+            speed_ms: 0.0,
+            roll_damping: LinearQuadratic {
+                b1_nms: 0.0,
+                b2_nms2: 0.0,
+            },
+            restoring_linear,
+            natural: nat,
+            natural_roll_rad_s: nat.roll_rad_s,
+            strips,
+            diffraction_omegas: omegas,
+            section_solutions,
+            radiation,
+            warnings,
+        };
+        model.set_speed(ship, cond, speed_ms, opts)?;
+        Ok(model)
+    }
+
+    /// The same model at another speed (m/s): everything but the speed and the viscous roll
+    /// damping is speed-independent (zero-speed kernels and 2-D solutions, see the module docs),
+    /// so this costs only the damping evaluation — build once per condition, then one model per
+    /// speed from it.
+    pub fn at_speed(
+        &self,
+        ship: &Ship,
+        cond: &Condition,
+        speed_ms: f64,
+        opts: &ModelOptions,
+    ) -> Result<MotionModel, TimeDomainError> {
+        let mut m = self.clone();
+        m.set_speed(ship, cond, speed_ms, opts)?;
+        Ok(m)
+    }
+
+    fn set_speed(
+        &mut self,
+        ship: &Ship,
+        cond: &Condition,
+        speed_ms: f64,
+        opts: &ModelOptions,
+    ) -> Result<(), TimeDomainError> {
+        if !(speed_ms.is_finite() && (0.0..=30.0).contains(&speed_ms)) {
+            return Err(TimeDomainError::Input(format!(
+                "speed must be 0–30 m/s, got {speed_ms}"
+            )));
+        }
+        let strips = &self.strips;
+        let nat = self.natural;
+        let warnings = &mut self.warnings;
         let roll_damping = match &opts.roll_damping {
             RollDampingChoice::Given(lq) => *lq,
             RollDampingChoice::Ship { amplitude_rad } => {
                 let d = rao::ship_roll_damping(
                     ship,
                     cond,
-                    &strips as &dyn HydroSource,
+                    strips as &dyn HydroSource,
                     &nat,
                     crate::units::ms_to_kn(speed_ms),
                     *amplitude_rad,
@@ -266,26 +324,10 @@ impl MotionModel {
                 }
             }
         };
-        let diffraction_omegas = omegas;
-        Ok(MotionModel {
-            mass_kg: mass,
-            inertia_kg_m2: inertia,
-            cog_m: cond.cog_m(),
-            added_mass_inf: a_inf,
-            mass_inv,
-            filters,
-            speed_ms,
-            roll_damping,
-            restoring_linear,
-            natural_roll_rad_s: nat.roll_rad_s,
-            strips,
-            diffraction_omegas,
-            section_solutions,
-            radiation,
-            warnings,
-        })
+        self.speed_ms = speed_ms;
+        self.roll_damping = roll_damping;
+        Ok(())
     }
-
     /// Total number of radiation states.
     pub fn radiation_states(&self) -> usize {
         self.filters.iter().map(|f| f.model.order()).sum::<usize>() + self.speed_filter_order()
