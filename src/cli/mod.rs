@@ -20,6 +20,29 @@ pub mod waves;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
+/// The wave period of an irregular sea, as Tz or as the PM peak period Tp (App 3 gives Tp).
+#[derive(Debug, Clone, Copy, clap::Args)]
+pub struct PeriodArgs {
+    /// Mean zero up-crossing period Tz, s.
+    #[arg(long = "tz-s", conflicts_with = "tp_s")]
+    pub tz_s: Option<f64>,
+    /// Peak (modal) period Tp, s, instead of Tz (PM: Tz = Tp/1.4077), as App 3 gives.
+    #[arg(long = "tp-s")]
+    pub tp_s: Option<f64>,
+}
+
+impl PeriodArgs {
+    /// Tz in s, from whichever was given, else `default` (an error without a default).
+    pub fn tz_s(&self, default: Option<f64>) -> anyhow::Result<f64> {
+        match (self.tz_s, self.tp_s, default) {
+            (Some(t), None, _) => Ok(t),
+            (None, Some(tp), _) => Ok(tp / crate::waves::PM_TP_OVER_TZ),
+            (None, None, Some(d)) => Ok(d),
+            _ => anyhow::bail!("give the wave period as --tz-s or --tp-s"),
+        }
+    }
+}
+
 /// How a command reports: human text, or one JSON document on stdout.
 #[derive(Debug, Clone, Copy)]
 pub struct Output {

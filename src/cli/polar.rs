@@ -25,12 +25,9 @@ pub struct PolarArgs {
     /// Significant wave height Hs, m.
     #[arg(long = "hs-m")]
     pub hs_m: f64,
-    /// Mean zero up-crossing period Tz, s.
-    #[arg(long = "tz-s", conflicts_with = "tp_s")]
-    pub tz_s: Option<f64>,
-    /// Peak (modal) period Tp, s, instead of Tz (PM: Tz = Tp/1.4077), as App 3 gives.
-    #[arg(long = "tp-s")]
-    pub tp_s: Option<f64>,
+    /// Wave period (Tz or Tp).
+    #[command(flatten)]
+    pub period: super::PeriodArgs,
     /// Realizations per cell (NR 667 Sec 1 [3.3.1]: at least 20).
     #[arg(long, default_value_t = 20)]
     pub realizations: u32,
@@ -61,11 +58,7 @@ pub struct PolarArgs {
 pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
     let ship = Ship::load(&args.ship)?;
     let cond = pick_condition(&ship, args.condition.as_deref())?;
-    let tz = match (args.tz_s, args.tp_s) {
-        (Some(t), None) => t,
-        (None, Some(tp)) => tp / PM_TP_OVER_TZ,
-        _ => anyhow::bail!("give the wave period as --tz-s or --tp-s"),
-    };
+    let tz = args.period.tz_s(None)?;
     anyhow::ensure!(
         args.hs_m > 0.0 && args.hs_m <= 25.0,
         "--hs-m must be in (0, 25] m, got {}",

@@ -38,12 +38,9 @@ pub struct SimulateArgs {
     /// Significant wave height Hs, m (irregular sea).
     #[arg(long = "hs-m", default_value_t = 5.0)]
     pub hs_m: f64,
-    /// Mean zero up-crossing period Tz, s (irregular sea) [10.5].
-    #[arg(long = "tz-s", conflicts_with = "tp_s")]
-    pub tz_s: Option<f64>,
-    /// Peak (modal) period Tp, s, instead of Tz (PM: Tz = Tp/1.4077), as App 3 gives.
-    #[arg(long = "tp-s")]
-    pub tp_s: Option<f64>,
+    /// Wave period (Tz or Tp).
+    #[command(flatten)]
+    pub period: super::PeriodArgs,
     /// Realization index (0-based; NR 667 asks for 20 per combination).
     #[arg(long, default_value_t = 0)]
     pub realization: u32,
@@ -155,11 +152,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
             )
         }
         None => {
-            let tz = match (args.tz_s, args.tp_s) {
-                (_, Some(tp)) => tp / crate::waves::PM_TP_OVER_TZ,
-                (Some(t), None) => t,
-                (None, None) => 10.5,
-            };
+            let tz = args.period.tz_s(Some(10.5))?;
             let spec = WaveSpec::nr667(tz)?;
             let real = Realization::generate(&spec, args.seed, args.realization)?;
             (
