@@ -691,3 +691,57 @@ fn smith_effect_matches_the_panels() {
         failures.join("\n")
     );
 }
+
+/// Two modelling choices, measured: (a) the surge force density f_x = −ρg η_x A and its lever
+/// (the η_x terms) are needed for the pitch moment in head seas; (b) fitting the plane across the
+/// breadth (`transverse_fit`) rather than taking the centreline slopes is needed in short beam
+/// waves.
+#[test]
+fn surge_term_and_transverse_fit_matter() {
+    let c = app3();
+    let (ship, model) = (&c.ship, &c.model);
+    let cond = &c.conditions[0];
+    let l = ship.particulars().lpp_m;
+    let p = cond.pose;
+    let g = p.to_earth(Vector3::from(cond.cog_m()));
+    let calm = (
+        to_newtons(integrate(&c.wave_mesh, &p, |_, _| 0.0), ship.rho()),
+        model.load_calm(&p),
+    );
+    let run = |beta_deg: f64, lambda: f64, fit: bool, drop_eta_x: bool| {
+        let pairs: Vec<_> = (0..4)
+            .map(|j| {
+                let w = Regular {
+                    a: l / 40.0,
+                    k: 2.0 * PI / lambda,
+                    beta: beta_deg.to_radians(),
+                    x_crest: ship.x_mid_m() + 0.25 * j as f64 * lambda,
+                };
+                let panel = to_newtons(integrate(&c.wave_mesh, &p, |x, y| w.eta(x, y)), ship.rho());
+                let mut waves = w.stations(model, None, fit);
+                if drop_eta_x {
+                    waves.iter_mut().for_each(|s| s.deta_dx = 0.0);
+                }
+                (panel, model.load(&p, &waves))
+            })
+            .collect();
+        agreement(&pairs, calm, g)
+    };
+    let (with, without) = (run(180.0, l, true, false), run(180.0, l, true, true));
+    println!("head seas λ = L, with η_x:    {}", with.report());
+    println!("head seas λ = L, without η_x: {}", without.report());
+    assert!(with.err[2] < 0.01 * with.var[2]);
+    assert!(
+        without.err[2] > 0.015 * without.var[2],
+        "the η_x terms do not matter?"
+    );
+    assert!(without.err[2] > 5.0 * with.err[2]);
+    let (fit, point) = (
+        run(90.0, 0.5 * l, true, false),
+        run(90.0, 0.5 * l, false, false),
+    );
+    println!("beam seas λ = L/2, fitted plane:      {}", fit.report());
+    println!("beam seas λ = L/2, centreline slopes: {}", point.report());
+    assert!(fit.err[0] < 0.02 * fit.var[0]);
+    assert!(point.err[0] > 0.1 * point.var[0]);
+}

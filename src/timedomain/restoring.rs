@@ -46,32 +46,64 @@
 //! * m_z = ρg (η_x S_y − η_y S_x).
 //!
 //! In calm water (all wave terms zero) F = ρg∇ ẑ and M = ρg ∇ (B × ẑ): buoyancy at the centre of
-//! buoyancy. The η_x terms matter: the surge force density acts at the depth of the section's
-//! centroid and its pitch moment is a few per cent of the wave pitch moment (measured in the
-//! tests); they are kept.
+//! buoyancy. The η_x terms are kept: without them the pitch moment in head seas of the ship's
+//! length is 2 % of its wave-induced variation off, ten times the error with them (measured,
+//! `tests/restoring.rs`).
+//!
+//! ## What the caller gives per station ([`StationWave`])
+//! * η, η_x, η_y: at the centreline, or better the plane fitted across the station's breadth:
+//!   per component multiply η, η_x, h_z by sin κ/κ and η_y by 3(sin κ − κ cos κ)/κ³,
+//!   κ = k_y·b ([`transverse_fit`], b from [`SectionRestoring::stations_half_breadth_m`]). Both
+//!   are 1 in head and following seas; in a beam wave of half the ship length the centreline
+//!   slopes put the heave force 17 % of its variation off, the fitted plane 1 %.
+//! * h_z with T from [`SectionRestoring::station_drafts_m`]: twice the depth of the centroid of
+//!   the calm-water immersed section, which makes the chord exact to first order in kT for any
+//!   section shape (see there).
 //!
 //! ## Geometry, exactly
 //! Each station is the hull section at x_s (both sides of the symmetric half contour,
-//! [`crate::geometry::Section`], simplified within a few millimetres) as a polygon in body
-//! coordinates (u, v) = (y_b, z_b). At a pose (heave, heel φ, trim θ; r_e = R_y(θ)R_x(φ) r_b +
-//! heave ẑ) the earth coordinates of a point of the station plane are affine in (u, v), so L₁, L₂
-//! and z_e are affine in (u, v) too: the wet region is the polygon clipped by a broken line,
-//! integrated exactly. The slab is the prism of the body section along body x (exact volume when
-//! trimmed), and the earth x of a point off the centreline (x_s cos θ + sin θ (u sin φ + v cos φ))
-//! enters P through η_x.
+//! [`crate::geometry::Section`], simplified within 2·10⁻⁴ of the largest half-breadth) as a
+//! polygon in body coordinates (u, v) = (y_b, z_b). At a pose (heave, heel φ, trim θ;
+//! r_e = R_y(θ)R_x(φ) r_b + heave ẑ) the earth coordinates of a point of the station plane are
+//! affine in (u, v), so L₁, L₂ and z_e are affine in (u, v) too: the wet region is the polygon
+//! clipped by a broken line, integrated exactly. The slab is the prism of the body section along
+//! body x (exact volume when trimmed), and the earth x of a point off the centreline
+//! (x_s cos θ + sin θ (u sin φ + v cos φ)) enters P through η_x.
 //!
 //! The integrals are taken by Green's theorem along the polygon, with no clipped polygon built:
 //! every edge (split where it crosses z_e = 0) contributes its wet part in closed form, and the
 //! closing line P = 0 contributes only through its end points, because a chain on a straight
 //! line (or on the two rays of the broken line, from their common point) is fixed by its end
-//! points. The cost per call is one pass over the stations' vertices with a few crossings each,
-//! no allocation.
+//! points. Edges whose two ends are of the same class (same side of z_e = 0, both wet or both
+//! dry) lie wholly in that class: runs of them come from precomputed prefix sums of the edge
+//! terms. Bounds of the affine functions over the station's breadth give, per half contour
+//! (monotone in height), the vertices that are surely wet below z_e = 0 and surely dry above,
+//! found by height bins; only the band between is classified vertex by vertex, and only the
+//! edges that change class (two per station, at the waterline, usually) are clipped.
+//!
+//! ## Cost (`benches/restoring.rs`, App 3 ship, 40 stations, 2 934 vertices)
+//! One [`SectionRestoring::load`] in a bow-quartering wave with the Smith gradient: 8.7 µs
+//! upright, 9.9 µs at 10° heel, 13 µs at 30°, on the 2 GHz shared EPYC of the development
+//! machine; [`SectionRestoring::load_calm`] 6.7–11 µs. The panel integration of the same hull
+//! takes 570–630 µs there. No allocation per call. Most of the time goes to the two clipped edges
+//! per station; the cost is linear in the number of stations.
 //!
 //! ## Stations
 //! `N` equal cells between the aftmost and foremost hull sections, a station at the middle of each
 //! (midpoint rule, weight Δx): the end sections' transom and stem are met within half a cell,
-//! and the calm-water volume and centre of buoyancy match the panel mesh to well within the
-//! 0.5 % the tests demand (see `tests/restoring.rs` for the measured figures).
+//! and the calm-water force and centre of buoyancy match the panel mesh to within 0.18 % of the
+//! buoyancy and 6·10⁻⁴ L (heel 0–40°, trim ±2°, half to 1.15 times the design draft).
+//!
+//! ## Validity (measured against the panels, `tests/restoring.rs`)
+//! Head and bow-quartering seas, λ ≥ L, heel ≤ 30°: heave force and pitch moment within 1–2 %
+//! of their wave-induced variation, roll moment within 4–6 % (≤ 1.5 cm of lever); the GM swing
+//! crest/trough amidships within 1 % of `gm_on_wave`. What the planar station cannot hold:
+//! * the wave's curvature across the breadth (left by the fitted plane: κ²/3 of the amplitude
+//!   at the side), which matters for short oblique and beam waves at large heel (beam seas,
+//!   λ = L/2, 30° heel: tens of per cent, 0.2 m of roll lever);
+//! * the decay with depth of the horizontal slopes (the sway force and its roll moment in
+//!   oblique seas are those of the undecayed slope: a few cm of roll lever with the Smith
+//!   effect in bow seas) and the correlation of depth with y on a heeled section.
 
 use crate::geometry::{Hull, Section, SectionPoint};
 use crate::hydrostatics::Pose;
@@ -91,10 +123,10 @@ pub struct StationWave {
     pub deta_dy: f64,
     /// Longitudinal slope ∂η/∂x (x forward), dimensionless.
     pub deta_dx: f64,
-    /// Mean vertical gradient of the dynamic pressure head over the station's draft, 1/m·m = –
-    /// (dimensionless): (h(0) − h(−T))/T, for a component a·cos ψ a·(1 − e^{−kT})/T·cos ψ with
-    /// T from [`SectionRestoring::station_drafts_m`]. Zero gives p = ρg(η − z) without the Smith
-    /// effect.
+    /// Mean vertical gradient of the dynamic pressure head over the station's draft,
+    /// dimensionless (m of head per m of depth): (h(0) − h(−T))/T, for a component a·cos ψ
+    /// a·(1 − e^{−kT})/T·cos ψ with T from [`SectionRestoring::station_drafts_m`]. Zero gives
+    /// p = ρg(η − z) without the Smith effect. Expected below 1 (it is at most the steepness ka).
     pub dhead_dz: f64,
 }
 
