@@ -745,3 +745,38 @@ fn surge_term_and_transverse_fit_matter() {
     assert!(fit.err[0] < 0.02 * fit.var[0]);
     assert!(point.err[0] > 0.1 * point.var[0]);
 }
+
+/// `load_calm` is `load` with zero waves; a non-finite input gives a NaN load, not a plausible
+/// one.
+#[test]
+fn calm_is_zero_waves_and_nan_propagates() {
+    let c = s175();
+    let p = pose(&c.ship, 9.5, 0.5, 12.0);
+    let zero = vec![StationWave::default(); c.model.n_stations()];
+    assert_eq!(c.model.load(&p, &zero), c.model.load_calm(&p));
+    let mut bad = zero.clone();
+    bad[7].eta_m = f64::NAN;
+    let l = c.model.load(&p, &bad);
+    assert!(
+        l.force_n
+            .iter()
+            .chain(l.moment_nm.iter())
+            .all(|v| v.is_nan())
+    );
+    let l = c.model.load_calm(&Pose {
+        heel_rad: f64::NAN,
+        ..p
+    });
+    assert!(l.force_n.z.is_nan());
+    assert_eq!(c.model.stations_x_m().len(), 40);
+    let drafts = c.model.station_drafts_m(&p);
+    let keel = c.model.station_keel_depths_m(&p);
+    // Twice the centroid depth: below the deepest point but at the bulb (bow stations).
+    assert!(
+        drafts
+            .iter()
+            .zip(&keel)
+            .all(|(d, k)| *d >= 0.0 && *d <= 1.5 * k)
+    );
+    assert!(drafts[20] < keel[20] && drafts[20] > 0.75 * keel[20]);
+}

@@ -468,7 +468,8 @@ impl SectionRestoring {
     /// centroid height, negative), while the chord gives k (1 − kT/2): they agree to first order
     /// in kT for **any** section shape when T = −2 z̄. For a rectangular section that is the
     /// draft itself; for a V-section it is 2/3 of the keel depth (the keel depth would
-    /// under-estimate the dynamic force there by ~10 % at kT = 0.6). See
+    /// under-estimate the dynamic force there by ~10 % at kT = 0.6); for a bulbous bow section it
+    /// exceeds the keel depth (the area is deep). See
     /// [`SectionRestoring::station_keel_depths_m`] for the depth of the deepest point.
     pub fn station_drafts_m(&self, pose: &Pose) -> Vec<f64> {
         let (sp, cp) = pose.heel_rad.sin_cos();
@@ -523,6 +524,8 @@ impl SectionRestoring {
     /// Pressure load of the incident wave + hydrostatics at `pose`, with `waves[s]` the wave at
     /// station `s` (see [`StationWave`]): force N and moment about the earth origin N·m.
     ///
+    /// A non-finite pose or wave value gives a NaN load (never a plausible-looking one).
+    ///
     /// # Panics
     /// If `waves.len()` differs from the number of stations (a programming error).
     pub fn load(&self, pose: &Pose, waves: &[StationWave]) -> PressureLoad {
@@ -546,8 +549,12 @@ impl SectionRestoring {
         let (st, ct) = pose.trim_rad.sin_cos();
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
+        // Non-finite input must not pass for a load (the vertex classification would read it
+        // as dry): it is summed and checked once.
+        let mut check = pose.heave_m + pose.heel_rad + pose.trim_rad;
         for s in 0..self.n_stations() {
             let w = wave(s);
+            check += w.eta_m + w.deta_dx + w.deta_dy + w.dhead_dz;
             let x = self.x_m[s];
             let z = Affine {
                 a0: pose.heave_m - st * x,
@@ -577,6 +584,12 @@ impl SectionRestoring {
             let hz = Vector3::new(0.0, 0.0, w.dhead_dz);
             force -= grad * a + hz * a_lo;
             moment += grad.cross(&r) + hz.cross(&r_lo);
+        }
+        if !check.is_finite() {
+            return PressureLoad {
+                force_n: Vector3::repeat(f64::NAN),
+                moment_nm: Vector3::repeat(f64::NAN),
+            };
         }
         PressureLoad {
             force_n: force * self.rho_g,
