@@ -130,6 +130,40 @@ pub struct StationWave {
     pub dhead_dz: f64,
 }
 
+impl StationWave {
+    /// The station wave of the components of `field` (unit-Hs amplitudes, scaled here by
+    /// `hs_m`, m) at body-course x `x_m` (m) and time `t_s` (s), by exact sums: the plane fitted
+    /// across a station of half-breadth `half_breadth_m` ([`transverse_fit`]; 0 gives the
+    /// centreline values) and the Smith chord over the draft `draft_m`
+    /// ([`SectionRestoring::station_drafts_m`]). One cosine per component: the reference for a
+    /// fast synthesis (phasor recurrence, [`crate::waves::kinematics`]), not the fast path.
+    pub fn from_field(
+        field: &crate::waves::kinematics::EncounterField,
+        hs_m: f64,
+        x_m: f64,
+        t_s: f64,
+        half_breadth_m: f64,
+        draft_m: f64,
+    ) -> StationWave {
+        let mut w = StationWave::default();
+        for c in &field.components {
+            let (sn, cs) = (c.kx * x_m - c.omega_e * t_s + c.phase_rad).sin_cos();
+            let (fm, fs) = transverse_fit(c.ky, half_breadth_m);
+            let smith = if c.k * draft_m > 1e-9 {
+                (1.0 - (-c.k * draft_m).exp()) / draft_m
+            } else {
+                c.k
+            };
+            let a = c.amplitude_m * hs_m;
+            w.eta_m += fm * a * cs;
+            w.deta_dx -= fm * a * c.kx * sn;
+            w.deta_dy -= fs * a * c.ky * sn;
+            w.dhead_dz += fm * a * smith * cs;
+        }
+        w
+    }
+}
+
 /// Pressure load in the earth frame: force (N) and moment about the earth origin (N·m).
 ///
 /// The earth origin is on the calm-water level below the body origin (the AP on the centreline)
@@ -928,6 +962,55 @@ mod tests {
         }
     }
 }
+#[cfg(test)]
+mod from_field {
+    use super::*;
+    use crate::waves::kinematics::{EncounterComponent, EncounterField};
+
+    #[test]
+    fn centreline_values_match_the_field() {
+        let comp = |a: f64, k: f64, mu: f64, we: f64, ph: f64| EncounterComponent {
+            amplitude_m: a,
+            omega: (9.81 * k).sqrt(),
+            omega_e: we,
+            k,
+            kx: k * mu.cos(),
+            ky: k * mu.sin(),
+            phase_rad: ph,
+        };
+        let field = EncounterField {
+            components: vec![
+                comp(0.3, 0.02, 2.6, 0.5, 0.3),
+                comp(0.2, 0.05, 3.0, 0.8, 1.9),
+                comp(0.1, 0.09, 1.7, 1.1, -0.7),
+            ],
+            beta_rad: 2.6,
+            speed_ms: 0.0,
+        };
+        let (hs, x, t) = (3.0, 40.0, 12.5);
+        let w = StationWave::from_field(&field, hs, x, t, 0.0, 10.0);
+        let d = 1e-4;
+        let eta = |x: f64, y: f64| hs * field.elevation(x, y, t);
+        assert!((w.eta_m - eta(x, 0.0)).abs() < 1e-12);
+        let dx = (eta(x + d, 0.0) - eta(x - d, 0.0)) / (2.0 * d);
+        let dy = (eta(x, d) - eta(x, -d)) / (2.0 * d);
+        assert!((w.deta_dx - dx).abs() < 1e-8 && (w.deta_dy - dy).abs() < 1e-8);
+        let chord = hs
+            * (field.pressure_head(x, 0.0, 0.0, t) - field.pressure_head(x, 0.0, -10.0, t))
+            / 10.0;
+        assert!((w.dhead_dz - chord).abs() < 1e-12);
+        // Across a 20 m half-breadth the fitted plane has the wave's mean over the breadth.
+        let b = 20.0;
+        let f = StationWave::from_field(&field, hs, x, t, b, 10.0);
+        let n = 2000;
+        let mean = (0..n)
+            .map(|i| eta(x, -b + 2.0 * b * (i as f64 + 0.5) / n as f64))
+            .sum::<f64>()
+            / n as f64;
+        assert!((f.eta_m - mean).abs() < 1e-6 * hs);
+    }
+}
+
 #[cfg(test)]
 mod bands {
     use super::*;
