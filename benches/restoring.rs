@@ -46,6 +46,12 @@ fn bench(c: &mut Criterion) {
             b.iter(|| model.load_calm(black_box(&pose)))
         });
     }
+    // The cost is linear in the number of stations.
+    let model20 = SectionRestoring::new(&ship.hull, 20, ship.rho()).expect("model");
+    let pose = Pose::from_draft(12.0, 131.0, 0.5f64.to_radians(), 10f64.to_radians());
+    g.bench_function("load_calm_app3_20_stations_heel_10", |b| {
+        b.iter(|| model20.load_calm(black_box(&pose)))
+    });
     g.finish();
 }
 

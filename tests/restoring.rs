@@ -169,6 +169,13 @@ fn bad_input_is_an_error() {
         SectionRestoring::new(hull, 40, f64::NAN),
         Err(RestoringError::BadDensity(_))
     ));
+    let mut falling = hull.clone();
+    let mid = falling.sections.len() / 2;
+    falling.sections[mid].points.reverse(); // deck to keel: heights fall
+    assert!(matches!(
+        SectionRestoring::new(&falling, 40, 1025.0),
+        Err(RestoringError::BadSection(_))
+    ));
     let mut empty = hull.clone();
     empty.sections.truncate(1);
     assert!(matches!(

@@ -199,6 +199,10 @@ pub enum RestoringError {
     /// A station section could not be interpolated.
     #[error("no hull section at station x = {0:.3} m")]
     NoSection(f64),
+    /// A station section does not start on the centreline or its heights do not rise from the
+    /// keel to the deck (see [`crate::geometry::Section`]).
+    #[error("hull section at station x = {0:.3} m is not a keel-to-deck half contour")]
+    BadSection(f64),
 }
 
 /// Factors that turn the centreline values of one wave component into the plane that fits it
@@ -208,7 +212,8 @@ pub enum RestoringError {
 ///
 /// The planar model holds η linear across each station; evaluated with the point derivatives
 /// at the centreline it misses the curvature of a short oblique or beam wave, −½a k_y² y² cos ψ
-/// (−15 % of the amplitude at the side of a 40 m ship in a 131 m beam wave). The fitted plane
+/// (for a 40 m beam in a 131 m beam wave: 43 % of the amplitude at the side, 15 % on the mean
+/// over the breadth, which is the heave force of a wall-sided section). The fitted plane
 /// has the same mean and first moment ∫ y η dy over the breadth as the wave, so the heave force
 /// and roll moment of a wall-sided section are exact (see `tests/restoring.rs` for the
 /// measured effect). Both factors are 1 in head and following seas (k_y = 0) and depend only on
@@ -418,6 +423,12 @@ impl SectionRestoring {
             let x = x0 + (i as f64 + 0.5) * dx;
             let sec: Section = hull.section_at(x).ok_or(RestoringError::NoSection(x))?;
             let half = simplify(&sec.points, tol);
+            // The waterline bands rely on heights rising along the half contour (a `Section`
+            // invariant, checked here as the hull's fields are public).
+            let falls = |w: &[SectionPoint]| w[1].z_m < w[0].z_m || w[1].z_m.is_nan();
+            if half.windows(2).any(falls) || half[0].y_m != 0.0 {
+                return Err(RestoringError::BadSection(x));
+            }
             // Port side keel → deck, then starboard deck → keel (counter-clockwise in (y, z)).
             for p in &half {
                 model.u.push(p.y_m);
