@@ -95,15 +95,29 @@
 //! buoyancy and 6·10⁻⁴ L (heel 0–40°, trim ±2°, half to 1.15 times the design draft).
 //!
 //! ## Validity (measured against the panels, `tests/restoring.rs`)
-//! Head and bow-quartering seas, λ ≥ L, heel ≤ 30°: heave force and pitch moment within 1–2 %
-//! of their wave-induced variation, roll moment within 4–6 % (≤ 1.5 cm of lever); the GM swing
-//! crest/trough amidships within 1 % of `gm_on_wave`. What the planar station cannot hold:
+//! Largest errors of the wave-induced part, S-175 and App 3 ship at the design draft, H ≤ L/20,
+//! crest at four (eight) positions, as a fraction of the panel variation (roll moment also as
+//! a lever, error / ρg∇):
+//!
+//! | seas | heel | F_z | M_y | M_x about G |
+//! |---|---|---|---|---|
+//! | head, λ = 0.5–1.5 L | 0–30° | ≤ 1 % | ≤ 1.8 % | ≤ 1 %, ≤ 1 mm |
+//! | bow-quartering 150°, λ ≥ L | 0–30° | ≤ 1.1 % | ≤ 0.8 % | ≤ 4 % or ≤ 3 cm |
+//! | 150°, λ = 0.5 L | 0–30° | ≤ 8 % | ≤ 16 % | ≤ 6 cm |
+//! | beam, λ ≥ L | 0–15° | ≤ 2 % | ≤ 3 % | ≤ 8 cm |
+//! | beam, λ = 0.5 L, or 30° heel | | ≤ 16 % | ≤ 22 % | up to 0.4 m |
+//! | Smith effect, head, λ ≥ 0.5 L | 0–20° | ≤ 1.5 % | ≤ 1.1 % | ≤ 2 cm |
+//! | Smith effect, 150°, λ ≥ L / 0.5 L | 0–20° | ≤ 3.4 / 12 % | ≤ 2 / 19 % | ≤ 4 / 13 cm |
+//!
+//! The GM swing crest/trough amidships in a wave of the ship's length (the parametric-roll
+//! driver) is within 1 % of `gm_on_wave`, each GM within 5 mm. What the planar station cannot
+//! hold, and what the larger figures come from:
 //! * the wave's curvature across the breadth (left by the fitted plane: κ²/3 of the amplitude
-//!   at the side), which matters for short oblique and beam waves at large heel (beam seas,
-//!   λ = L/2, 30° heel: tens of per cent, 0.2 m of roll lever);
-//! * the decay with depth of the horizontal slopes (the sway force and its roll moment in
-//!   oblique seas are those of the undecayed slope: a few cm of roll lever with the Smith
-//!   effect in bow seas) and the correlation of depth with y on a heeled section.
+//!   at the side), which matters for short oblique and beam waves, the more so heeled;
+//! * the decay with depth of the horizontal slopes: the sway force and its roll moment in
+//!   oblique seas are those of the undecayed slope (with the Smith effect in bow seas,
+//!   λ = 0.5 L, 20° heel, the roll lever error grows from 5 to 13 cm), and the correlation of
+//!   depth with y on a heeled section.
 
 use crate::geometry::{Hull, Section, SectionPoint};
 use crate::hydrostatics::Pose;
@@ -851,8 +865,7 @@ impl Cut {
 
     /// Edge a → b that changes class: split at z_e = 0 if it crosses it (there L₁ = L₂), and
     /// clip each piece where its head vanishes.
-    #[cold]
-    #[inline(never)]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn edge(
         &mut self,
