@@ -82,12 +82,13 @@
 //! edges that change class (two per station, at the waterline, usually) are clipped.
 //!
 //! ## Cost (`benches/restoring.rs`, App 3 ship, 40 stations, 2 934 vertices)
-//! One [`SectionRestoring::load`] in a bow-quartering wave with the Smith gradient: 8.7 µs
-//! upright, 9.9 µs at 10° heel, 13 µs at 30°, on the 2 GHz shared EPYC of the development
-//! machine; [`SectionRestoring::load_calm`] 6.7–11 µs. The panel integration of the same hull
-//! takes 570–630 µs there. No allocation per call. Most of the time goes to the two clipped edges
-//! per station; the cost is linear in the number of stations.
-//!
+//! One [`SectionRestoring::load`] in a bow-quartering wave with the Smith gradient: 8.1 µs
+//! upright, 9.6 µs at 10° heel, 12 µs at 30°, on the 2 GHz shared EPYC of the development
+//! machine (7.9–11.4 µs with `-C target-cpu=native`); [`SectionRestoring::load_calm`]
+//! 6.4–9.7 µs. The cost is linear in the number of stations (20 stations: 3.5 µs calm at 10°).
+//! The panel integration of the same hull takes 570–630 µs there. No allocation per call. Most
+//! of the time goes to the clipped edges (two to four per station) and the per-station set-up.
+
 //! ## Stations
 //! `N` equal cells between the aftmost and foremost hull sections, a station at the middle of each
 //! (midpoint rule, weight Δx): the end sections' transom and stem are met within half a cell,
@@ -107,7 +108,7 @@
 //! | beam, λ ≥ L | 0–15° | ≤ 2 % | ≤ 3 % | ≤ 8 cm |
 //! | beam, λ = 0.5 L, or 30° heel | | ≤ 16 % | ≤ 22 % | up to 0.4 m |
 //! | Smith effect, head, λ ≥ 0.5 L | 0–20° | ≤ 1.5 % | ≤ 1.1 % | ≤ 2 cm |
-//! | Smith effect, 150°, λ ≥ L / 0.5 L | 0–20° | ≤ 3.4 / 12 % | ≤ 2 / 19 % | ≤ 4 / 13 cm |
+//! | Smith effect, 150°, λ ≥ L / 0.5 L | 0–20° | ≤ 3.4 / 12 % | ≤ 2.2 / 19 % | ≤ 4 / 13 cm |
 //!
 //! The GM swing crest/trough amidships in a wave of the ship's length (the parametric-roll
 //! driver) is within 1 % of `gm_on_wave`, each GM within 5 mm. What the planar station cannot
