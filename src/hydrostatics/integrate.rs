@@ -95,6 +95,13 @@ pub fn integrate(mesh: &Mesh, pose: &Pose, eta: impl Fn(f64, f64) -> f64) -> Wet
 ///
 /// Only [`WetIntegrals::force`] and [`WetIntegrals::moment`] (m³ and m⁴, multiply by ρg) and
 /// the wetted area are meaningful: the volume and waterplane fields assume a calm-water cap.
+///
+/// A head that is not linear in z (the decay e^{kz}, kinked at z = 0 by the constant
+/// extrapolation above) is only as good as the panels are short vertically: a wall-side panel
+/// spanning the waterline from the bilge to the deck interpolates the dynamic head linearly
+/// over its whole height (on the App 3 mesh, a uniform gradient of 0.05 below z = 0 at 20° heel
+/// gets a spurious sway force of 0.2 % of the buoyancy, where the exact one is zero). Refine the
+/// sections to edges of about a metre for a reference.
 pub fn integrate_head(
     mesh: &Mesh,
     pose: &Pose,
@@ -116,7 +123,7 @@ fn integrate_clipped(mesh: &Mesh, pose: &Pose, above: impl Fn([f64; 3]) -> f64) 
             [e.x, e.y, e.z + pose.heave_m]
         })
         .collect();
-    // Signed distance above the surface: d = z − η (wet where d < 0); head h = −d.
+    // Signed height above the zero of the head: d = z − η (wet where d < 0); head h = −d.
     let d: Vec<f64> = earth.iter().map(|&p| above(p)).collect();
     let mut acc = WetIntegrals::default();
     for t in &mesh.triangles {

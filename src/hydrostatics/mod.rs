@@ -10,7 +10,9 @@
 //!   ∫_WP f dA = −∫_wet f n_z dS (area, first and second moments);
 //! * force and moment of the hydrostatic pressure p = ρg(η − z), which in calm water equal the
 //!   buoyancy and its moment and in a wave give the quasi-static Froude-Krylov restoring used for
-//!   "GM on a wave" (Smith effect not included: the undisturbed hydrostatic field).
+//!   "GM on a wave" (Smith effect not included: the undisturbed hydrostatic field);
+//! * [`integrate_head`]: the same force and moment for any pressure head (the incident wave with
+//!   its decay with depth), the panel reference of the time-domain sectional loads.
 //!
 //! [`equilibrium`] balances a ship of given displacement and centre of gravity (free sinkage and
 //! trim, optionally heel), NR 667 App 2 [3.3.2]; [`gz_curve`] and [`gm_on_wave`] build on it.
