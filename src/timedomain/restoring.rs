@@ -9,6 +9,31 @@
 //! incident pressure is taken **planar per station**. The sectional result is validated against
 //! the panel integration of the same hull (`tests/restoring.rs`).
 //!
+//! ```
+//! use paroll::geometry::{Hull, Section, SectionPoint};
+//! use paroll::hydrostatics::Pose;
+//! use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+//! // A box barge 100 × 20 × 12 m floating at 6 m.
+//! let sec = |x: f64| Section {
+//!     x_m: x,
+//!     points: vec![
+//!         SectionPoint { y_m: 0.0, z_m: 0.0 },
+//!         SectionPoint { y_m: 10.0, z_m: 0.0 },
+//!         SectionPoint { y_m: 10.0, z_m: 12.0 },
+//!     ],
+//! };
+//! let hull = Hull::from_sections(vec![sec(0.0), sec(100.0)], 12.0)?;
+//! let model = SectionRestoring::new(&hull, 40, 1025.0)?;
+//! let pose = Pose::from_draft(6.0, 50.0, 0.0, 0.0);
+//! let calm = model.load_calm(&pose);
+//! assert!((calm.force_n.z / (1025.0 * 9.81) - 100.0 * 20.0 * 6.0).abs() < 1e-6);
+//! // A uniform 1 m rise of the water: 2000 m³ more buoyancy.
+//! let waves = vec![StationWave { eta_m: 1.0, ..Default::default() }; model.n_stations()];
+//! let up = model.load(&pose, &waves);
+//! assert!((up.force_n.z - calm.force_n.z - 1025.0 * 9.81 * 2000.0).abs() < 1e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Pressure model
 //! At station x_s the undisturbed pressure per ρg (the head) at an earth point (x, y, z) is
 //!
