@@ -9,6 +9,31 @@
 //! incident pressure is taken **planar per station**. The sectional result is validated against
 //! the panel integration of the same hull (`tests/restoring.rs`).
 //!
+//! ```
+//! use paroll::geometry::{Hull, Section, SectionPoint};
+//! use paroll::hydrostatics::Pose;
+//! use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+//! // A box barge 100 × 20 × 12 m floating at 6 m.
+//! let sec = |x: f64| Section {
+//!     x_m: x,
+//!     points: vec![
+//!         SectionPoint { y_m: 0.0, z_m: 0.0 },
+//!         SectionPoint { y_m: 10.0, z_m: 0.0 },
+//!         SectionPoint { y_m: 10.0, z_m: 12.0 },
+//!     ],
+//! };
+//! let hull = Hull::from_sections(vec![sec(0.0), sec(100.0)], 12.0)?;
+//! let model = SectionRestoring::new(&hull, 40, 1025.0)?;
+//! let pose = Pose::from_draft(6.0, 50.0, 0.0, 0.0);
+//! let calm = model.load_calm(&pose);
+//! assert!((calm.force_n.z / (1025.0 * 9.81) - 100.0 * 20.0 * 6.0).abs() < 1e-6);
+//! // A uniform 1 m rise of the water: 2000 m³ more buoyancy.
+//! let waves = vec![StationWave { eta_m: 1.0, ..Default::default() }; model.n_stations()];
+//! let up = model.load(&pose, &waves);
+//! assert!((up.force_n.z - calm.force_n.z - 1025.0 * 9.81 * 2000.0).abs() < 1e-3);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
 //! ## Pressure model
 //! At station x_s the undisturbed pressure per ρg (the head) at an earth point (x, y, z) is
 //!
@@ -46,32 +71,79 @@
 //! * m_z = ρg (η_x S_y − η_y S_x).
 //!
 //! In calm water (all wave terms zero) F = ρg∇ ẑ and M = ρg ∇ (B × ẑ): buoyancy at the centre of
-//! buoyancy. The η_x terms matter: the surge force density acts at the depth of the section's
-//! centroid and its pitch moment is a few per cent of the wave pitch moment (measured in the
-//! tests); they are kept.
+//! buoyancy. The η_x terms are kept: without them the pitch moment in head seas of the ship's
+//! length is 2 % of its wave-induced variation off, ten times the error with them (measured,
+//! `tests/restoring.rs`).
+//!
+//! ## What the caller gives per station ([`StationWave`])
+//! * η, η_x, η_y: at the centreline, or better the plane fitted across the station's breadth:
+//!   per component multiply η, η_x, h_z by sin κ/κ and η_y by 3(sin κ − κ cos κ)/κ³,
+//!   κ = k_y·b ([`transverse_fit`], b from [`SectionRestoring::stations_half_breadth_m`]). Both
+//!   are 1 in head and following seas; in a beam wave of half the ship length the centreline
+//!   slopes put the heave force 17 % of its variation off, the fitted plane 1 %.
+//! * h_z with T from [`SectionRestoring::station_drafts_m`]: twice the depth of the centroid of
+//!   the calm-water immersed section, which makes the chord exact to first order in kT for any
+//!   section shape (see there).
 //!
 //! ## Geometry, exactly
 //! Each station is the hull section at x_s (both sides of the symmetric half contour,
-//! [`crate::geometry::Section`], simplified within a few millimetres) as a polygon in body
-//! coordinates (u, v) = (y_b, z_b). At a pose (heave, heel φ, trim θ; r_e = R_y(θ)R_x(φ) r_b +
-//! heave ẑ) the earth coordinates of a point of the station plane are affine in (u, v), so L₁, L₂
-//! and z_e are affine in (u, v) too: the wet region is the polygon clipped by a broken line,
-//! integrated exactly. The slab is the prism of the body section along body x (exact volume when
-//! trimmed), and the earth x of a point off the centreline (x_s cos θ + sin θ (u sin φ + v cos φ))
-//! enters P through η_x.
+//! [`crate::geometry::Section`], simplified within 2·10⁻⁴ of the largest half-breadth) as a
+//! polygon in body coordinates (u, v) = (y_b, z_b). At a pose (heave, heel φ, trim θ;
+//! r_e = R_y(θ)R_x(φ) r_b + heave ẑ) the earth coordinates of a point of the station plane are
+//! affine in (u, v), so L₁, L₂ and z_e are affine in (u, v) too: the wet region is the polygon
+//! clipped by a broken line, integrated exactly. The slab is the prism of the body section along
+//! body x (exact volume when trimmed), and the earth x of a point off the centreline
+//! (x_s cos θ + sin θ (u sin φ + v cos φ)) enters P through η_x.
 //!
 //! The integrals are taken by Green's theorem along the polygon, with no clipped polygon built:
 //! every edge (split where it crosses z_e = 0) contributes its wet part in closed form, and the
 //! closing line P = 0 contributes only through its end points, because a chain on a straight
 //! line (or on the two rays of the broken line, from their common point) is fixed by its end
-//! points. The cost per call is one pass over the stations' vertices with a few crossings each,
-//! no allocation.
+//! points. Edges whose two ends are of the same class (same side of z_e = 0, both wet or both
+//! dry) lie wholly in that class: runs of them come from precomputed prefix sums of the edge
+//! terms. Bounds of the affine functions over the station's breadth give, per half contour
+//! (monotone in height), the vertices that are surely wet below z_e = 0 and surely dry above,
+//! found by height bins; only the band between is classified vertex by vertex, and only the
+//! edges that change class (two per station, at the waterline, usually) are clipped.
 //!
+//! ## Cost (`benches/restoring.rs`, App 3 ship, 40 stations, 2 934 vertices)
+//! One [`SectionRestoring::load`] in a bow-quartering wave with the Smith gradient: 8.1 µs
+//! upright, 9.6 µs at 10° heel, 12 µs at 30°, on the 2 GHz shared EPYC of the development
+//! machine (7.9–11.4 µs with `-C target-cpu=native`); [`SectionRestoring::load_calm`]
+//! 6.4–9.7 µs. The cost is linear in the number of stations (20 stations: 3.5 µs calm at 10°).
+//! The panel integration of the same hull takes 570–630 µs there. No allocation per call. Most
+//! of the time goes to the clipped edges (two to four per station) and the per-station set-up.
+
 //! ## Stations
 //! `N` equal cells between the aftmost and foremost hull sections, a station at the middle of each
 //! (midpoint rule, weight Δx): the end sections' transom and stem are met within half a cell,
-//! and the calm-water volume and centre of buoyancy match the panel mesh to well within the
-//! 0.5 % the tests demand (see `tests/restoring.rs` for the measured figures).
+//! and the calm-water force and centre of buoyancy match the panel mesh to within 0.18 % of the
+//! buoyancy and 6·10⁻⁴ L (heel 0–40°, trim ±2°, half to 1.15 times the design draft).
+//!
+//! ## Validity (measured against the panels, `tests/restoring.rs`)
+//! Largest errors of the wave-induced part, S-175 and App 3 ship at the design draft, H ≤ L/20,
+//! crest at four (eight) positions, as a fraction of the panel variation (roll moment also as
+//! a lever, error / ρg∇):
+//!
+//! | seas | heel | F_z | M_y | M_x about G |
+//! |---|---|---|---|---|
+//! | head, λ = 0.5–1.5 L | 0–30° | ≤ 1 % | ≤ 1.8 % | ≤ 1 %, ≤ 1 mm |
+//! | bow-quartering 150°, λ ≥ L | 0–30° | ≤ 1.1 % | ≤ 0.8 % | ≤ 4 % or ≤ 3 cm |
+//! | 150°, λ = 0.5 L | 0–30° | ≤ 8 % | ≤ 16 % | ≤ 6 cm |
+//! | beam, λ ≥ L | 0–15° | ≤ 2 % | ≤ 3 % | ≤ 8 cm |
+//! | beam, λ = 0.5 L, or 30° heel | | ≤ 16 % | ≤ 22 % | up to 0.4 m |
+//! | Smith effect, head, λ ≥ 0.5 L | 0–20° | ≤ 1.5 % | ≤ 1.1 % | ≤ 2 cm |
+//! | Smith effect, 150°, λ ≥ L / 0.5 L | 0–20° | ≤ 3.4 / 12 % | ≤ 2.2 / 19 % | ≤ 4 / 13 cm |
+//!
+//! The GM swing crest/trough amidships in a wave of the ship's length (the parametric-roll
+//! driver) is within 1 % of `gm_on_wave`, each GM within 5 mm. What the planar station cannot
+//! hold, and what the larger figures come from:
+//! * the wave's curvature across the breadth (left by the fitted plane: κ²/3 of the amplitude
+//!   at the side), which matters for short oblique and beam waves, the more so heeled;
+//! * the decay with depth of the horizontal slopes: the sway force and its roll moment in
+//!   oblique seas are those of the undecayed slope (with the Smith effect in bow seas,
+//!   λ = 0.5 L, 20° heel, the roll lever error grows from 5 to 13 cm), and the correlation of
+//!   depth with y on a heeled section.
 
 use crate::geometry::{Hull, Section, SectionPoint};
 use crate::hydrostatics::Pose;
@@ -91,11 +163,45 @@ pub struct StationWave {
     pub deta_dy: f64,
     /// Longitudinal slope ∂η/∂x (x forward), dimensionless.
     pub deta_dx: f64,
-    /// Mean vertical gradient of the dynamic pressure head over the station's draft, 1/m·m = –
-    /// (dimensionless): (h(0) − h(−T))/T, for a component a·cos ψ a·(1 − e^{−kT})/T·cos ψ with
-    /// T from [`SectionRestoring::station_drafts_m`]. Zero gives p = ρg(η − z) without the Smith
-    /// effect.
+    /// Mean vertical gradient of the dynamic pressure head over the station's draft,
+    /// dimensionless (m of head per m of depth): (h(0) − h(−T))/T, for a component a·cos ψ
+    /// a·(1 − e^{−kT})/T·cos ψ with T from [`SectionRestoring::station_drafts_m`]. Zero gives
+    /// p = ρg(η − z) without the Smith effect. Expected below 1 (it is at most the steepness ka).
     pub dhead_dz: f64,
+}
+
+impl StationWave {
+    /// The station wave of the components of `field` (unit-Hs amplitudes, scaled here by
+    /// `hs_m`, m) at body-course x `x_m` (m) and time `t_s` (s), by exact sums: the plane fitted
+    /// across a station of half-breadth `half_breadth_m` ([`transverse_fit`]; 0 gives the
+    /// centreline values) and the Smith chord over the draft `draft_m`
+    /// ([`SectionRestoring::station_drafts_m`]). One cosine per component: the reference for a
+    /// fast synthesis (phasor recurrence, [`crate::waves::kinematics`]), not the fast path.
+    pub fn from_field(
+        field: &crate::waves::kinematics::EncounterField,
+        hs_m: f64,
+        x_m: f64,
+        t_s: f64,
+        half_breadth_m: f64,
+        draft_m: f64,
+    ) -> StationWave {
+        let mut w = StationWave::default();
+        for c in &field.components {
+            let (sn, cs) = (c.kx * x_m - c.omega_e * t_s + c.phase_rad).sin_cos();
+            let (fm, fs) = transverse_fit(c.ky, half_breadth_m);
+            let smith = if c.k * draft_m > 1e-9 {
+                (1.0 - (-c.k * draft_m).exp()) / draft_m
+            } else {
+                c.k
+            };
+            let a = c.amplitude_m * hs_m;
+            w.eta_m += fm * a * cs;
+            w.deta_dx -= fm * a * c.kx * sn;
+            w.deta_dy -= fs * a * c.ky * sn;
+            w.dhead_dz += fm * a * smith * cs;
+        }
+        w
+    }
 }
 
 /// Pressure load in the earth frame: force (N) and moment about the earth origin (N·m).
@@ -133,6 +239,10 @@ pub enum RestoringError {
     /// A station section could not be interpolated.
     #[error("no hull section at station x = {0:.3} m")]
     NoSection(f64),
+    /// A station section does not start on the centreline or its heights do not rise from the
+    /// keel to the deck (see [`crate::geometry::Section`]).
+    #[error("hull section at station x = {0:.3} m is not a keel-to-deck half contour")]
+    BadSection(f64),
 }
 
 /// Factors that turn the centreline values of one wave component into the plane that fits it
@@ -142,7 +252,8 @@ pub enum RestoringError {
 ///
 /// The planar model holds η linear across each station; evaluated with the point derivatives
 /// at the centreline it misses the curvature of a short oblique or beam wave, −½a k_y² y² cos ψ
-/// (−15 % of the amplitude at the side of a 40 m ship in a 131 m beam wave). The fitted plane
+/// (for a 40 m beam in a 131 m beam wave: 43 % of the amplitude at the side, 15 % on the mean
+/// over the breadth, which is the heave force of a wall-sided section). The fitted plane
 /// has the same mean and first moment ∫ y η dy over the breadth as the wave, so the heave force
 /// and roll moment of a wall-sided section are exact (see `tests/restoring.rs` for the
 /// measured effect). Both factors are 1 in head and following seas (k_y = 0) and depend only on
@@ -352,6 +463,12 @@ impl SectionRestoring {
             let x = x0 + (i as f64 + 0.5) * dx;
             let sec: Section = hull.section_at(x).ok_or(RestoringError::NoSection(x))?;
             let half = simplify(&sec.points, tol);
+            // The waterline bands rely on heights rising along the half contour (a `Section`
+            // invariant, checked here as the hull's fields are public).
+            let falls = |w: &[SectionPoint]| w[1].z_m < w[0].z_m || w[1].z_m.is_nan();
+            if half.windows(2).any(falls) || half[0].y_m != 0.0 {
+                return Err(RestoringError::BadSection(x));
+            }
             // Port side keel → deck, then starboard deck → keel (counter-clockwise in (y, z)).
             for p in &half {
                 model.u.push(p.y_m);
@@ -436,7 +553,8 @@ impl SectionRestoring {
     /// centroid height, negative), while the chord gives k (1 − kT/2): they agree to first order
     /// in kT for **any** section shape when T = −2 z̄. For a rectangular section that is the
     /// draft itself; for a V-section it is 2/3 of the keel depth (the keel depth would
-    /// under-estimate the dynamic force there by ~10 % at kT = 0.6). See
+    /// under-estimate the dynamic force there by ~10 % at kT = 0.6); for a bulbous bow section it
+    /// exceeds the keel depth (the area is deep). See
     /// [`SectionRestoring::station_keel_depths_m`] for the depth of the deepest point.
     pub fn station_drafts_m(&self, pose: &Pose) -> Vec<f64> {
         let (sp, cp) = pose.heel_rad.sin_cos();
@@ -491,6 +609,8 @@ impl SectionRestoring {
     /// Pressure load of the incident wave + hydrostatics at `pose`, with `waves[s]` the wave at
     /// station `s` (see [`StationWave`]): force N and moment about the earth origin N·m.
     ///
+    /// A non-finite pose or wave value gives a NaN load (never a plausible-looking one).
+    ///
     /// # Panics
     /// If `waves.len()` differs from the number of stations (a programming error).
     pub fn load(&self, pose: &Pose, waves: &[StationWave]) -> PressureLoad {
@@ -514,8 +634,12 @@ impl SectionRestoring {
         let (st, ct) = pose.trim_rad.sin_cos();
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
+        // Non-finite input must not pass for a load (the vertex classification would read it
+        // as dry): it is summed and checked once.
+        let mut check = pose.heave_m + pose.heel_rad + pose.trim_rad;
         for s in 0..self.n_stations() {
             let w = wave(s);
+            check += w.eta_m + w.deta_dx + w.deta_dy + w.dhead_dz;
             let x = self.x_m[s];
             let z = Affine {
                 a0: pose.heave_m - st * x,
@@ -545,6 +669,12 @@ impl SectionRestoring {
             let hz = Vector3::new(0.0, 0.0, w.dhead_dz);
             force -= grad * a + hz * a_lo;
             moment += grad.cross(&r) + hz.cross(&r_lo);
+        }
+        if !check.is_finite() {
+            return PressureLoad {
+                force_n: Vector3::repeat(f64::NAN),
+                moment_nm: Vector3::repeat(f64::NAN),
+            };
         }
         PressureLoad {
             force_n: force * self.rho_g,
@@ -761,8 +891,7 @@ impl Cut {
 
     /// Edge a → b that changes class: split at z_e = 0 if it crosses it (there L₁ = L₂), and
     /// clip each piece where its head vanishes.
-    #[cold]
-    #[inline(never)]
+    #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn edge(
         &mut self,
@@ -883,6 +1012,55 @@ mod tests {
         }
     }
 }
+#[cfg(test)]
+mod from_field {
+    use super::*;
+    use crate::waves::kinematics::{EncounterComponent, EncounterField};
+
+    #[test]
+    fn centreline_values_match_the_field() {
+        let comp = |a: f64, k: f64, mu: f64, we: f64, ph: f64| EncounterComponent {
+            amplitude_m: a,
+            omega: (9.81 * k).sqrt(),
+            omega_e: we,
+            k,
+            kx: k * mu.cos(),
+            ky: k * mu.sin(),
+            phase_rad: ph,
+        };
+        let field = EncounterField {
+            components: vec![
+                comp(0.3, 0.02, 2.6, 0.5, 0.3),
+                comp(0.2, 0.05, 3.0, 0.8, 1.9),
+                comp(0.1, 0.09, 1.7, 1.1, -0.7),
+            ],
+            beta_rad: 2.6,
+            speed_ms: 0.0,
+        };
+        let (hs, x, t) = (3.0, 40.0, 12.5);
+        let w = StationWave::from_field(&field, hs, x, t, 0.0, 10.0);
+        let d = 1e-4;
+        let eta = |x: f64, y: f64| hs * field.elevation(x, y, t);
+        assert!((w.eta_m - eta(x, 0.0)).abs() < 1e-12);
+        let dx = (eta(x + d, 0.0) - eta(x - d, 0.0)) / (2.0 * d);
+        let dy = (eta(x, d) - eta(x, -d)) / (2.0 * d);
+        assert!((w.deta_dx - dx).abs() < 1e-8 && (w.deta_dy - dy).abs() < 1e-8);
+        let chord = hs
+            * (field.pressure_head(x, 0.0, 0.0, t) - field.pressure_head(x, 0.0, -10.0, t))
+            / 10.0;
+        assert!((w.dhead_dz - chord).abs() < 1e-12);
+        // Across a 20 m half-breadth the fitted plane has the wave's mean over the breadth.
+        let b = 20.0;
+        let f = StationWave::from_field(&field, hs, x, t, b, 10.0);
+        let n = 2000;
+        let mean = (0..n)
+            .map(|i| eta(x, -b + 2.0 * b * (i as f64 + 0.5) / n as f64))
+            .sum::<f64>()
+            / n as f64;
+        assert!((f.eta_m - mean).abs() < 1e-6 * hs);
+    }
+}
+
 #[cfg(test)]
 mod bands {
     use super::*;
