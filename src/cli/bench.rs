@@ -158,7 +158,7 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
     out.emit(&report, || {
         println!("Benchmark — {} — {}", report.ship, report.condition);
         println!(
-            "  model build (once per condition and speed): {:.2} s",
+            "  model build (once per condition; other speeds reuse it): {:.2} s",
             report.model_build_s
         );
         println!(

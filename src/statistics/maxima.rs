@@ -359,7 +359,8 @@ pub fn median_maximum(
         }
     };
     if n < NR667_MIN_REALIZATIONS {
-        tracing::warn!(
+        // Reported to the caller in `warnings`; the callers (one per cell) aggregate it.
+        tracing::debug!(
             n,
             "θsh from fewer than the 20 realizations of NR 667 Sec 1 [3.3.1]"
         );
