@@ -222,7 +222,7 @@ pub fn from_ship(
 ) -> Result<ViscousRollDamping, DampingError> {
     let Some(rd) = ship.file.roll_damping.as_ref() else {
         return Err(DampingError::Input(format!(
-            "{}: no [roll_damping] section",
+            "{}: no [roll_damping] section (NR 667 Sec 1 [3.2.5]): add one with method = \"ikeda\", \"coefficients\" or \"decay_fit\" (config/README.md)",
             ship.path.display()
         )));
     };

@@ -34,8 +34,16 @@ pub enum HydroError {
     #[error("{path}: {message}")]
     Format { path: String, message: String },
     /// The ship file's roll damping could not be evaluated.
+    /// (Its message is in this error's own text, not chained as a source: an error chain
+    /// printed with `{:#}` would repeat it.)
     #[error("roll damping: {0}")]
-    Damping(#[from] crate::damping::DampingError),
+    Damping(crate::damping::DampingError),
+}
+
+impl From<crate::damping::DampingError> for HydroError {
+    fn from(e: crate::damping::DampingError) -> Self {
+        HydroError::Damping(e)
+    }
 }
 
 /// Degrees of freedom in the ship's body axes (ITTC numbering 1…6 minus one). Rotations are
