@@ -126,3 +126,42 @@ fn bad_arguments_are_named_before_any_work() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--dt-s"));
 }
+
+/// A ship file without roll damping data cannot be simulated (Sec 1 [3.2.5] needs it): the error
+/// names the file and the section, and says how to add it.
+#[test]
+fn missing_roll_damping_is_named_with_the_fix() {
+    let dir = tempfile::tempdir().unwrap();
+    let shared = std::fs::canonicalize("../shared").unwrap();
+    let text = std::fs::read_to_string("config/s175.toml").unwrap();
+    let mut out = String::new();
+    let mut skip = false;
+    for line in text.lines() {
+        if line.starts_with('[') {
+            skip = line.trim() == "[roll_damping]";
+        }
+        if !skip {
+            out.push_str(&line.replace("../../shared", shared.to_str().unwrap()));
+            out.push('\n');
+        }
+    }
+    let ship = dir.path().join("no_damping.toml");
+    std::fs::write(&ship, out).unwrap();
+    let o = paroll(&[
+        "simulate",
+        "--ship",
+        ship.to_str().unwrap(),
+        "--duration-s",
+        "60",
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no_damping.toml"), "{err}");
+    assert!(err.contains("no [roll_damping] section"), "{err}");
+    assert!(err.contains("method = \"ikeda\""), "{err}");
+    assert_eq!(
+        err.matches("no [roll_damping]").count(),
+        1,
+        "said once: {err}"
+    );
+}
