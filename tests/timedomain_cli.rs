@@ -88,12 +88,15 @@ fn polar_writes_the_cells_and_the_plot() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let cells = v["assessment"]["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 2 * 3, "2 speeds × 3 headings");
+    let limit = v["limit_deg"].as_f64().unwrap();
     for c in cells {
-        let m = c["maxima_deg"].as_array().unwrap();
+        let l = &c["levels"][0];
+        let m = l["maxima_deg"].as_array().unwrap();
         assert_eq!(m.len(), 2);
-        let theta = c["theta_sh_deg"].as_f64().unwrap();
+        let theta = l["theta_sh_deg"].as_f64().unwrap();
         let (a, b) = (m[0].as_f64().unwrap(), m[1].as_f64().unwrap());
         assert!((theta - 0.5 * (a + b)).abs() < 1e-9, "median of two maxima");
+        assert_eq!(l["forbidden"].as_bool().unwrap(), theta >= limit);
     }
     let warnings = v["warnings"].as_array().unwrap();
     assert!(
@@ -103,6 +106,57 @@ fn polar_writes_the_cells_and_the_plot() {
         "fewer than 20 realizations is flagged"
     );
     assert!(dir.path().join("polar_hs5.0_tz9.50.png").exists());
+}
+
+/// Several Hs levels: one polar plot each, and the levels Sec 1 [3.2.7] settles are not
+/// simulated — here a tiny sea (0.5 m) below a small one that rolls less than 5°.
+#[test]
+fn polar_over_hs_levels_applies_the_reductions() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path().to_str().unwrap();
+    let out = paroll(&[
+        "polar",
+        "--ship",
+        "config/s175.toml",
+        "--hs-m",
+        "1,0.5",
+        "--tz-s",
+        "9.5",
+        "--realizations",
+        "2",
+        "--duration-s",
+        "60",
+        "--heading-step-deg",
+        "90",
+        "--max-speed-kn",
+        "0",
+        "--json",
+        "--plot",
+        d,
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let a = &v["assessment"];
+    assert_eq!(a["hs_m"], serde_json::json!([0.5, 1.0]), "levels sorted");
+    for c in a["cells"].as_array().unwrap() {
+        let (small, big) = (&c["levels"][0], &c["levels"][1]);
+        let t = big["theta_sh_deg"].as_f64().unwrap();
+        assert!(t < 5.0, "Hs 1 m rolls {t}°");
+        assert!(
+            small["theta_sh_deg"].is_null(),
+            "Hs 0.5 m settled, not simulated"
+        );
+        assert!(small["status"]["InferredBelowSmall"].is_object(), "{small}");
+        assert_eq!(small["forbidden"], false);
+    }
+    assert!(a["saved_hours"].as_f64().unwrap() > 0.0);
+    for h in ["0.5", "1.0"] {
+        assert!(dir.path().join(format!("polar_hs{h}_tz9.50.png")).exists());
+    }
 }
 
 #[test]

@@ -22,9 +22,10 @@ pub struct PolarArgs {
     /// Loading condition: its name or its 1-based index in the ship file (default: the first).
     #[arg(long)]
     pub condition: Option<String>,
-    /// Significant wave height Hs, m.
-    #[arg(long = "hs-m")]
-    pub hs_m: f64,
+    /// Significant wave height(s) Hs, m: one, or several comma-separated (one polar plot each;
+    /// the reductions of Sec 1 [3.2.7] then skip the levels they settle).
+    #[arg(long = "hs-m", value_delimiter = ',', required = true)]
+    pub hs_m: Vec<f64>,
     /// Wave period (Tz or Tp).
     #[command(flatten)]
     pub period: super::PeriodArgs,
@@ -59,11 +60,14 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
     let ship = Ship::load(&args.ship)?;
     let cond = pick_condition(&ship, args.condition.as_deref())?;
     let tz = args.period.tz_s(None)?;
+    let mut hs = args.hs_m.clone();
     anyhow::ensure!(
-        args.hs_m > 0.0 && args.hs_m <= 25.0,
-        "--hs-m must be in (0, 25] m, got {}",
+        hs.iter().all(|h| *h > 0.0 && *h <= 25.0),
+        "--hs-m must be in (0, 25] m, got {:?}",
         args.hs_m
     );
+    hs.sort_by(|a, b| a.total_cmp(b));
+    hs.dedup();
     anyhow::ensure!(
         args.heading_step_deg > 0.0 && args.heading_step_deg <= 90.0,
         "--heading-step-deg must be in (0, 90], got {}",
@@ -120,43 +124,40 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
     opts.simulation.duration_s = args.duration_s;
     opts.simulation.dt_s = args.dt_s;
     let crit = roll_criterion(&ship, &cond);
-    let a = assessment::assess(&ship, &cond, args.hs_m, tz, &opts)?;
+    let a = assessment::assess(&ship, &cond, &hs, tz, crit.limit_deg, &opts)?;
     warnings.extend(a.warnings.iter().cloned());
-    let forbidden = a
-        .cells
-        .iter()
-        .filter(|c| c.theta_sh_deg >= crit.limit_deg)
-        .count();
     let mut written = Vec::new();
     if let Some(dir) = &args.plot {
-        let fig = PolarPlot {
-            title: format!(
-                "{} — {} (GM {:.2} m)",
-                ship.file.ship.name, cond.name, cond.gm_m
-            ),
-            subtitle: format!(
-                "Hs {} m, Tz {:.2} s (Tp {:.2} s), {} × {:.0} s per cell — θsh limit θPR/γPR = {:.1}°",
-                args.hs_m,
-                tz,
-                tz * PM_TP_OVER_TZ,
-                args.realizations,
-                args.duration_s,
-                crit.limit_deg
-            ),
-            cells: a.polar_cells(),
-            limit_deg: crit.limit_deg,
-            ship_now: None,
-            label_cells: true,
-        };
-        let stem = format!("polar_hs{:.1}_tz{:.2}", args.hs_m, tz);
-        written = plots::save(&fig, dir, &stem)?;
+        for (k, h) in hs.iter().enumerate() {
+            let fig = PolarPlot {
+                title: format!(
+                    "{} — {} (GM {:.2} m)",
+                    ship.file.ship.name, cond.name, cond.gm_m
+                ),
+                subtitle: format!(
+                    "Hs {h} m, Tz {:.2} s (Tp {:.2} s), {} × {:.0} s per cell — θsh limit θPR/γPR = {:.1}°",
+                    tz,
+                    tz * PM_TP_OVER_TZ,
+                    args.realizations,
+                    args.duration_s,
+                    crit.limit_deg
+                ),
+                cells: a.polar_cells(k),
+                limit_deg: crit.limit_deg,
+                ship_now: None,
+                label_cells: true,
+            };
+            let stem = format!("polar_hs{h:.1}_tz{tz:.2}");
+            written.extend(plots::save(&fig, dir, &stem)?);
+        }
     }
+    let forbidden: Vec<usize> = (0..hs.len()).map(|k| a.forbidden_cells(k)).collect();
     #[derive(serde::Serialize)]
     struct Doc<'a> {
         assessment: &'a assessment::Assessment,
         limit_deg: f64,
         theta_pr_deg: f64,
-        forbidden_cells: usize,
+        forbidden_cells: &'a [usize],
         warnings: &'a [String],
         figures: &'a [PathBuf],
     }
@@ -164,15 +165,14 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
         assessment: &a,
         limit_deg: crit.limit_deg,
         theta_pr_deg: crit.theta_pr_deg,
-        forbidden_cells: forbidden,
+        forbidden_cells: &forbidden,
         warnings: &warnings,
         figures: &written,
     };
     out.emit(&doc, || {
         println!("Polar plot (NR 667 Sec 1 [4.2]) — {} — {}", ship.file.ship.name, cond.name);
         println!(
-            "  Hs {} m, Tz {:.2} s (Tp {:.2} s); {} realizations × {:.0} s per cell; GM {:.2} m",
-            args.hs_m,
+            "  Tz {:.2} s (Tp {:.2} s); {} realizations × {:.0} s per cell; GM {:.2} m",
             tz,
             tz * PM_TP_OVER_TZ,
             args.realizations,
@@ -183,32 +183,43 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
             "  criterion θsh < θPR/γPR = {:.1}/{:.1} = {:.2}° ({}); * = forbidden",
             crit.theta_pr_deg, crit.gamma_pr, crit.limit_deg, crit.source
         );
-        print!("  θsh (deg) {:>7}", "β:");
-        for h in &opts.headings_deg {
-            print!("{h:>6.0}");
-        }
-        println!();
-        for &v in &opts.speeds_kn {
-            print!("  {v:>9.1} kn    ");
-            for h in &opts.headings_deg {
-                if let Some(c) = a
-                    .cells
-                    .iter()
-                    .find(|c| c.speed_kn == v && c.heading_deg == *h)
-                {
-                    let mark = if c.theta_sh_deg >= crit.limit_deg {
-                        '*'
-                    } else {
-                        ' '
-                    };
-                    print!("{:>5.1}{mark}", c.theta_sh_deg);
-                }
+        for (k, h) in hs.iter().enumerate() {
+            print!("  Hs {h:>4.1} m  θsh (deg) β:");
+            for b in &opts.headings_deg {
+                print!("{b:>6.0}");
             }
             println!();
+            for &v in &opts.speeds_kn {
+                print!("  {v:>11.1} kn          ");
+                for b in &opts.headings_deg {
+                    let Some(l) = a
+                        .cells
+                        .iter()
+                        .find(|c| c.speed_kn == v && c.heading_deg == *b)
+                        .and_then(|c| c.levels.get(k))
+                    else {
+                        continue;
+                    };
+                    let mark = if l.forbidden { '*' } else { ' ' };
+                    match l.theta_sh_deg {
+                        Some(t) => print!("{t:>5.1}{mark}"),
+                        None if l.forbidden => print!("{:>5}{mark}", "»"),
+                        None => print!("{:>5}{mark}", "<5"),
+                    }
+                }
+                println!();
+            }
+            println!("  {} of {} cells forbidden", forbidden[k], a.cells.len());
+        }
+        if hs.len() > 1 {
+            println!(
+                "  Sec 1 [3.2.7]: {:.1} of {:.1} hours settled without simulation (<5: below 5°, »: over the limit)",
+                a.saved_hours,
+                a.saved_hours + a.simulated_hours
+            );
         }
         println!(
-            "  {forbidden} of {} cells forbidden; {:.1} simulated hours in {:.1} s ({:.0}× real time)",
-            a.cells.len(),
+            "  {:.1} simulated hours in {:.1} s ({:.0}× real time)",
             a.simulated_hours,
             a.wall_s,
             a.simulated_hours * 3600.0 / a.wall_s.max(1e-9)

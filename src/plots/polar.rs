@@ -18,8 +18,11 @@ pub struct PolarCell {
     pub speed_kn: f64,
     /// Heading β, deg (0 following, 180 head seas).
     pub heading_deg: f64,
-    /// Maximum roll θsh (one-hour maximum with exceedance 0.5, Sec 1 [3.3.3]), deg.
-    pub roll_deg: f64,
+    /// Maximum roll θsh (one-hour maximum with exceedance 0.5, Sec 1 [3.3.3]), deg; `None` when
+    /// the cell was settled without simulation (Sec 1 [3.2.7]).
+    pub roll_deg: Option<f64>,
+    /// The criterion θsh < θPR/γPR fails (Sec 1 [4.1.1]).
+    pub forbidden: bool,
 }
 
 /// A polar plot of one (condition, Hs, wave period) combination.
@@ -31,7 +34,8 @@ pub struct PolarPlot {
     pub subtitle: String,
     /// The cells (any order; speeds and headings on a grid).
     pub cells: Vec<PolarCell>,
-    /// The limit θPR/γPR, deg: a cell with θsh ≥ limit is forbidden (Sec 1 [4.1.1]).
+    /// The limit θPR/γPR, deg (a cell with θsh ≥ limit is forbidden, Sec 1 [4.1.1]), for the
+    /// legend.
     pub limit_deg: f64,
     /// Where the ship is now (speed kn, heading deg), marked when given.
     pub ship_now: Option<(f64, f64)>,
@@ -129,11 +133,7 @@ impl Figure for PolarPlot {
             };
             let (r0, r1) = sb[i];
             let (b0, b1) = hb[j];
-            let color = if c.roll_deg >= self.limit_deg {
-                FORBIDDEN
-            } else {
-                ALLOWED
-            };
+            let color = if c.forbidden { FORBIDDEN } else { ALLOWED };
             for side in [1.0, -1.0] {
                 let n = 12;
                 let mut poly = Vec::with_capacity(2 * n + 2);
@@ -208,13 +208,15 @@ impl Figure for PolarPlot {
                     continue;
                 }
                 let (x, y) = at(c.speed_kn, c.heading_deg, vmax, 1.0);
-                let col = if c.roll_deg >= self.limit_deg {
-                    WHITE
-                } else {
-                    BLACK
+                let col = if c.forbidden { WHITE } else { BLACK };
+                // Settled by Sec 1 [3.2.7] without simulation: "<5" below 5°, "»" over the limit.
+                let label = match (c.roll_deg, c.forbidden) {
+                    (Some(r), _) => format!("{r:.0}"),
+                    (None, false) => "<5".to_string(),
+                    (None, true) => "»".to_string(),
                 };
                 area.draw(&Text::new(
-                    format!("{:.0}", c.roll_deg),
+                    label,
                     (x - 0.02, y + 0.015),
                     ("sans-serif", 11).into_font().color(&col),
                 ))?;
