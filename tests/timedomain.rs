@@ -504,3 +504,26 @@ fn a_model_at_another_speed_equals_a_fresh_build() {
     assert_eq!(moved.added_mass_inf, fresh.added_mass_inf);
     assert_eq!(moved.filters.len(), fresh.filters.len());
 }
+
+/// An anti-rolling device of the ship file (Sec 1 [3.2.6]) is not silently ignored: its
+/// dynamics are not modelled in the time domain, and the model says so.
+#[test]
+fn anti_rolling_devices_are_flagged() {
+    let (mut ship, cond) = s175();
+    ship.file
+        .anti_rolling
+        .push(paroll::ship::AntiRollingDevice {
+            kind: paroll::ship::DeviceKind::Tank,
+            description: "U-tank".into(),
+            gm_loss_m: 0.05,
+        });
+    let model = MotionModel::build(&ship, &cond, 0.0, &options(0.0)).unwrap();
+    assert!(
+        model
+            .warnings
+            .iter()
+            .any(|w| w.contains("U-tank") && w.contains("Sec 1 [3.2.6]")),
+        "{:?}",
+        model.warnings
+    );
+}

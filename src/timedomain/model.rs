@@ -205,6 +205,15 @@ impl MotionModel {
             t.elapsed().as_secs_f64()
         );
         let mut warnings = Vec::new();
+        for d in &ship.file.anti_rolling {
+            // Sec 1 [3.2.6]: only the device's GM loss (in the condition's KG) is modelled.
+            warnings.push(format!(
+                "anti-rolling device {:?} ({}): its GM loss ({} m) is in the conditions, its \
+                 dynamics (tank flow, fin lift) are not modelled in the time domain \
+                 (Sec 1 [3.2.6])",
+                d.kind, d.description, d.gm_loss_m
+            ));
+        }
         let mut filters = Vec::new();
         for pm in &report.models {
             let (Some(row), Some(col)) = (
