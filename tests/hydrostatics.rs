@@ -1,6 +1,6 @@
 //! Hydrostatics against closed forms (Wigley hull, box barge) and published data (DTC, S-175).
 
-use paroll::geometry::{self, Hull, Mesh, Section, SectionPoint};
+use paroll::geometry::{self, Hull, Mesh};
 use paroll::hydrostatics::{self, Hydrostatics, Pose, Wave};
 use paroll::ship::Ship;
 use std::path::Path;
@@ -15,29 +15,9 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
-/// Box barge L × B × D as two rectangular end sections (exact: a prism is ruled).
+/// Box barge L × B × D, 201 stations so that a wave profile is resolved along the length.
 fn box_hull(l: f64, b: f64, d: f64) -> Hull {
-    let sec = |x: f64| Section {
-        x_m: x,
-        points: vec![
-            SectionPoint { y_m: 0.0, z_m: 0.0 },
-            SectionPoint {
-                y_m: 0.5 * b,
-                z_m: 0.0,
-            },
-            SectionPoint {
-                y_m: 0.5 * b,
-                z_m: d,
-            },
-        ],
-    };
-    // Many stations so that a wave profile is resolved along the length.
-    let n = 201;
-    Hull::from_sections(
-        (0..n).map(|i| sec(l * i as f64 / (n - 1) as f64)).collect(),
-        d,
-    )
-    .unwrap()
+    Hull::box_barge(l, b, d, 201).unwrap()
 }
 
 #[test]

@@ -232,6 +232,44 @@ pub struct Hull {
 }
 
 impl Hull {
+    /// A box barge L × B × D (m) as `n_stations` ≥ 2 equal rectangular sections from x = 0 to
+    /// x = L: the analytic case of the hydrostatics and restoring checks (a prism is exact for
+    /// the ruled mesh; more stations only resolve a wave profile along the length).
+    pub fn box_barge(
+        length_m: f64,
+        breadth_m: f64,
+        depth_m: f64,
+        n_stations: usize,
+    ) -> Result<Hull, GeometryError> {
+        if !(length_m > 0.0 && breadth_m > 0.0 && depth_m > 0.0) || n_stations < 2 {
+            return Err(GeometryError::invalid(format!(
+                "box barge {length_m} × {breadth_m} × {depth_m} m with {n_stations} stations: \
+                 dimensions must be > 0 and stations ≥ 2"
+            )));
+        }
+        let sec = |x: f64| Section {
+            x_m: x,
+            points: vec![
+                SectionPoint { y_m: 0.0, z_m: 0.0 },
+                SectionPoint {
+                    y_m: 0.5 * breadth_m,
+                    z_m: 0.0,
+                },
+                SectionPoint {
+                    y_m: 0.5 * breadth_m,
+                    z_m: depth_m,
+                },
+            ],
+        };
+        let n = n_stations;
+        Hull::from_sections(
+            (0..n)
+                .map(|i| sec(length_m * i as f64 / (n - 1) as f64))
+                .collect(),
+            depth_m,
+        )
+    }
+
     /// Builds the hull from sections: validates them, sorts by x, extends/cuts each to the deck
     /// and builds the closed panel mesh (see [`mesh::Mesh::from_sections`]).
     pub fn from_sections(mut sections: Vec<Section>, depth_m: f64) -> Result<Hull, GeometryError> {

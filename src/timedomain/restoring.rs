@@ -974,21 +974,7 @@ mod tests {
     use super::*;
 
     fn box_hull(l: f64, b: f64, d: f64) -> Hull {
-        let sec = |x: f64| Section {
-            x_m: x,
-            points: vec![
-                SectionPoint { y_m: 0.0, z_m: 0.0 },
-                SectionPoint {
-                    y_m: 0.5 * b,
-                    z_m: 0.0,
-                },
-                SectionPoint {
-                    y_m: 0.5 * b,
-                    z_m: d,
-                },
-            ],
-        };
-        Hull::from_sections(vec![sec(0.0), sec(l)], d).unwrap()
+        Hull::box_barge(l, b, d, 2).unwrap()
     }
 
     #[test]
