@@ -9,6 +9,16 @@ fn paroll(args: &[&str]) -> std::process::Output {
         .unwrap()
 }
 
+/// The JSON document of a run that must succeed (its stderr shown if it did not).
+fn json_of(out: &std::process::Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 #[test]
 fn simulate_writes_json_csv_and_figure() {
     let dir = tempfile::tempdir().unwrap();
@@ -34,12 +44,7 @@ fn simulate_writes_json_csv_and_figure() {
         "--plot",
         d,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let roll = v["max_roll_deg"].as_f64().unwrap();
     let heave = v["max_heave_m"].as_f64().unwrap();
     assert!(roll > 0.0 && roll < 30.0, "max roll {roll}");
@@ -80,12 +85,7 @@ fn polar_writes_the_cells_and_the_plot() {
         "--plot",
         d,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let cells = v["assessment"]["cells"].as_array().unwrap();
     assert_eq!(cells.len(), 2 * 3, "2 speeds × 3 headings");
     let limit = v["limit_deg"].as_f64().unwrap();
@@ -134,12 +134,7 @@ fn polar_over_hs_levels_applies_the_reductions() {
         "--plot",
         d,
     ]);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json_of(&out);
     let a = &v["assessment"];
     assert_eq!(a["hs_m"], serde_json::json!([0.5, 1.0]), "levels sorted");
     for c in a["cells"].as_array().unwrap() {
