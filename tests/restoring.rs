@@ -258,6 +258,21 @@ impl Agreement {
     }
 }
 
+/// Pushes onto `failures` each of F_z, M_x, M_y of case `what` that is outside its
+/// (relative, floor) tolerance (see [`Agreement::ok`]).
+fn check_tolerances(
+    failures: &mut Vec<String>,
+    what: &str,
+    a: &Agreement,
+    tolerances: [(f64, f64); 3],
+) {
+    for (k, (name, (rel, floor))) in ["F_z", "M_x", "M_y"].iter().zip(tolerances).enumerate() {
+        if !a.ok(k, rel, floor) {
+            failures.push(format!("{what}: {name} {}", a.report()));
+        }
+    }
+}
+
 fn agreement(
     pairs: &[(PressureLoad, PressureLoad)],
     calm: (PressureLoad, PressureLoad),
@@ -366,15 +381,7 @@ fn regular_waves_match_the_panels() {
                             format!("{name} λ/L {lambda_l} H/L {h_l:.3} β {beta_deg} heel {heel}");
                         println!("{what}: {}", a.report());
                         let [fz, mx, my] = regular_tolerance(lambda_l, beta_deg, heel);
-                        if !a.ok(0, fz.0, fz.1) {
-                            failures.push(format!("{what}: F_z {}", a.report()));
-                        }
-                        if !a.ok(1, mx.0, mx.1) {
-                            failures.push(format!("{what}: M_x {}", a.report()));
-                        }
-                        if !a.ok(2, my.0, my.1) {
-                            failures.push(format!("{what}: M_y {}", a.report()));
-                        }
+                        check_tolerances(&mut failures, &what, &a, [fz, mx, my]);
                     }
                 }
             }
@@ -678,15 +685,7 @@ fn smith_effect_matches_the_panels() {
                     let what = format!("{name} Smith λ/L {lambda_l} β {beta_deg} heel {heel}");
                     println!("{what}: {}", a.report());
                     let [fz, mx, my] = smith_tolerance(lambda_l, beta_deg, heel);
-                    if !a.ok(0, fz.0, fz.1) {
-                        failures.push(format!("{what}: F_z {}", a.report()));
-                    }
-                    if !a.ok(1, mx.0, mx.1) {
-                        failures.push(format!("{what}: M_x {}", a.report()));
-                    }
-                    if !a.ok(2, my.0, my.1) {
-                        failures.push(format!("{what}: M_y {}", a.report()));
-                    }
+                    check_tolerances(&mut failures, &what, &a, [fz, mx, my]);
                 }
             }
         }
