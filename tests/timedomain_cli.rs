@@ -131,6 +131,8 @@ fn polar_over_hs_levels_applies_the_reductions() {
         "--max-speed-kn",
         "0",
         "--json",
+        "--csv",
+        dir.path().join("cells.csv").to_str().unwrap(),
         "--plot",
         d,
     ]);
@@ -149,6 +151,18 @@ fn polar_over_hs_levels_applies_the_reductions() {
         assert_eq!(small["forbidden"], false);
     }
     assert!(a["saved_hours"].as_f64().unwrap() > 0.0);
+    let csv = std::fs::read_to_string(dir.path().join("cells.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert!(rows[0].starts_with("hs_m,tz_s,speed_kn,heading_deg,status,theta_sh_deg"));
+    assert_eq!(rows.len(), 1 + 3 * 2, "header + 3 headings × 2 Hs");
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("0.5,") && r.contains("below_5deg_from_larger_hs"))
+    );
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("1,") && r.contains(",simulated,"))
+    );
     for h in ["0.5", "1.0"] {
         assert!(dir.path().join(format!("polar_hs{h}_tz9.50.png")).exists());
     }

@@ -9,6 +9,7 @@ use crate::assessment::{self, AssessmentOptions};
 use crate::plots::{self, polar::PolarPlot};
 use crate::rules::criterion::roll_criterion;
 use crate::ship::Ship;
+use crate::statistics;
 use crate::waves::PM_TP_OVER_TZ;
 use clap::Args;
 use std::path::PathBuf;
@@ -53,6 +54,52 @@ pub struct PolarArgs {
     /// Write the polar plot (SVG and PNG) into this folder.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Write every cell of every Hs level as CSV to this file (θsh, its interval, the Gumbel
+    /// estimate, how Sec 1 [3.2.7] settled it).
+    #[arg(long)]
+    pub csv: Option<PathBuf>,
+}
+
+/// Writes the cells of `a` as CSV: one row per (Hs, speed, heading).
+fn write_csv(path: &std::path::Path, a: &assessment::Assessment) -> anyhow::Result<()> {
+    use std::io::Write;
+    let f = std::fs::File::create(path)
+        .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    writeln!(
+        w,
+        "hs_m,tz_s,speed_kn,heading_deg,status,theta_sh_deg,forbidden,ci_lower_deg,ci_upper_deg,gumbel_median_deg,realizations,capsized"
+    )?;
+    let opt = |v: Option<f64>| v.map(|x| format!("{x:.4}")).unwrap_or_default();
+    for c in &a.cells {
+        for l in &c.levels {
+            let status = match l.status {
+                statistics::HsStatus::Known { .. } => "simulated",
+                statistics::HsStatus::InferredBelowSmall { .. } => "below_5deg_from_larger_hs",
+                statistics::HsStatus::InferredExceeding { .. } => "exceeding_from_smaller_hs",
+                statistics::HsStatus::Conflicting { .. } | statistics::HsStatus::ToSimulate => {
+                    "unsettled"
+                }
+            };
+            let e = l.estimate.as_ref();
+            writeln!(
+                w,
+                "{},{:.4},{},{},{status},{},{},{},{},{},{},{}",
+                l.hs_m,
+                a.tz_s,
+                c.speed_kn,
+                c.heading_deg,
+                opt(l.theta_sh_deg),
+                l.forbidden,
+                opt(e.map(|e| e.ci_lower_rad.to_degrees())),
+                opt(e.map(|e| e.ci_upper_rad.to_degrees())),
+                opt(e.and_then(|e| e.gumbel_median_rad).map(f64::to_degrees)),
+                l.maxima_deg.len(),
+                l.capsized
+            )?;
+        }
+    }
+    Ok(())
 }
 
 /// Runs `paroll polar`.
@@ -150,6 +197,9 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
             let stem = format!("polar_hs{h:.1}_tz{tz:.2}");
             written.extend(plots::save(&fig, dir, &stem)?);
         }
+    }
+    if let Some(p) = &args.csv {
+        write_csv(p, &a)?;
     }
     let forbidden: Vec<usize> = (0..hs.len()).map(|k| a.forbidden_cells(k)).collect();
     #[derive(serde::Serialize)]
