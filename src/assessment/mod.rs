@@ -145,6 +145,9 @@ impl Assessment {
     }
 }
 
+/// What the simulations of one level gave: sorted maxima (rad), capsized runs, the estimate.
+type LevelRuns = (Vec<f64>, usize, Option<MaximumEstimate>);
+
 /// Runs the assessment of `cond` of `ship` in the NR 667 seas (PM, cos^8) of Tz `tz_s` and the
 /// Hs levels `hs_m` (m, strictly increasing), against the criterion limit `limit_deg`
 /// (θPR/γPR, deg).
@@ -200,7 +203,7 @@ pub fn assess(
             let beta = opts.headings_deg[h].to_radians();
             let (model, sim) = (&models[v], &sims[v]);
             let mut known: Vec<Option<f64>> = vec![None; hs_m.len()];
-            let mut runs: Vec<Option<(Vec<f64>, usize)>> = vec![None; hs_m.len()];
+            let mut runs: Vec<Option<LevelRuns>> = vec![None; hs_m.len()];
             let mut statuses = statistics::infer_hs_levels(hs_m, &known, limit)?;
             // Next: the middle of the levels the rule has not settled (as
             // `statistics::suggest_next_hs`, also counting "< 5°" as unsettled when the limit is
@@ -238,29 +241,24 @@ pub fn assess(
                     .collect::<Result<_, TimeDomainError>>()?;
                 let mut m: Vec<f64> = maxima.iter().map(|x| x.0).collect();
                 m.sort_by(|a, b| a.total_cmp(b));
-                let theta = if m.len() >= 2 {
-                    statistics::median_maximum(&m, statistics::DEFAULT_CONFIDENCE)?.median_rad
+                let estimate = if m.len() >= 2 {
+                    Some(statistics::median_maximum(
+                        &m,
+                        statistics::DEFAULT_CONFIDENCE,
+                    )?)
                 } else {
-                    m[0]
+                    None
                 };
-                known[i] = Some(theta);
-                runs[i] = Some((m, maxima.iter().filter(|x| x.1).count()));
+                known[i] = Some(estimate.as_ref().map_or(m[0], |e| e.median_rad));
+                runs[i] = Some((m, maxima.iter().filter(|x| x.1).count(), estimate));
                 statuses = statistics::infer_hs_levels(hs_m, &known, limit)?;
             }
-            let levels = (0..hs_m.len())
+            let levels: Vec<LevelResult> = (0..hs_m.len())
                 .map(|i| {
                     let status = statuses[i];
                     let forbidden = !status.meets_criterion(limit).unwrap_or(false);
-                    let (maxima, capsized) = runs[i].clone().unwrap_or_default();
-                    let estimate = if maxima.len() >= 2 {
-                        Some(statistics::median_maximum(
-                            &maxima,
-                            statistics::DEFAULT_CONFIDENCE,
-                        )?)
-                    } else {
-                        None
-                    };
-                    Ok(LevelResult {
+                    let (maxima, capsized, estimate) = runs[i].take().unwrap_or_default();
+                    LevelResult {
                         hs_m: hs_m[i],
                         status,
                         theta_sh_deg: known[i].map(f64::to_degrees),
@@ -268,9 +266,9 @@ pub fn assess(
                         maxima_deg: maxima.iter().map(|x| x.to_degrees()).collect(),
                         estimate,
                         capsized,
-                    })
+                    }
                 })
-                .collect::<Result<Vec<_>, TimeDomainError>>()?;
+                .collect();
             Ok(CellResult {
                 speed_kn: opts.speeds_kn[v],
                 heading_deg: opts.headings_deg[h],

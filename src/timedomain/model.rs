@@ -337,22 +337,10 @@ impl MotionModel {
         self.roll_damping = roll_damping;
         Ok(())
     }
-    /// Total number of radiation states.
-    pub fn radiation_states(&self) -> usize {
-        self.filters.iter().map(|f| f.model.order()).sum::<usize>() + self.speed_filter_order()
-    }
 
     /// The heave-heave filter, if any (the speed terms use it).
     pub fn k33(&self) -> Option<&RadiationFilter> {
         self.filters.iter().find(|f| f.row == 0 && f.col == 0)
-    }
-
-    fn speed_filter_order(&self) -> usize {
-        if self.speed_ms > 0.0 {
-            self.k33().map(|f| f.model.order()).unwrap_or(0)
-        } else {
-            0
-        }
     }
 
     /// Largest |pole| of the radiation filters, 1/s (sets the explicit step limit).

@@ -211,6 +211,8 @@ pub struct Simulator<'a> {
     /// Flattened filters: (row, col, order, offset, A row-major, B, C).
     filters: Vec<Filter>,
     speed: Option<Filter>,
+    /// Index in `filters` of K33 (the speed terms read its C·A⁻¹ output).
+    k33: Option<usize>,
     n_states: usize,
 }
 
@@ -293,6 +295,7 @@ impl<'a> Simulator<'a> {
         } else {
             None
         };
+        let k33 = filters.iter().position(|f| f.row == 0 && f.col == 0);
         Ok(Simulator {
             model,
             restoring,
@@ -300,6 +303,7 @@ impl<'a> Simulator<'a> {
             eq,
             filters,
             speed,
+            k33,
             n_states: offset,
         })
     }
@@ -366,7 +370,7 @@ impl<'a> Simulator<'a> {
             // K33 driven by the pitch velocity: its C·A⁻¹ output is K33∗θ.
             sp.derivative(y, v[2], dy);
             f[0] -= u * sp.output_ainv(y) + u * a33 * v[2];
-            if let Some(k33) = self.filters.iter().find(|f| f.row == 0 && f.col == 0) {
+            if let Some(k33) = self.k33.map(|k| &self.filters[k]) {
                 f[2] += u * k33.output_ainv(y);
             }
             f[2] += u * a33 * v[0] + u * u * a33 * y[2];
