@@ -16,8 +16,9 @@
 //! | [`assessment`] | one condition and sea state over headings × speeds: θsh per cell, the polar plot | Sec 1 [3.2]–[3.3], [4.1]–[4.2] |
 //! | [`rules`] | preliminary check, loading conditions, roll criterion | Sec 1 [1.2], [2.1], [4.1] |
 //! | [`plots`] | figures (SVG/PNG) with a bundled font, the two-colour polar plot | App 3 Fig 2–7, Sec 1 [4.2] |
+//! | [`onboard`] | the onboard daemon's I/O (feature `onboard`): NMEA 0183 in, MQTT in and out, the daemon | Sec 1 [4.3] |
+//! | [`utc`] | UTC times: RFC 3339 text and Unix seconds | — |
 //! | [`ranges`] | the valid range of every quantity a user gives (Hs, Tz, heading, speed, steps, counts), defined once | — |
-//! | [`cli`] | the `paroll` command line | — |
 //!
 //! ## Axes and conventions (documented once, used everywhere)
 //!
@@ -40,12 +41,13 @@
 //! (`speed_kn`, `heading_deg`, `displacement_t`).
 
 pub mod assessment;
-pub mod cli;
 pub mod damping;
 pub mod database;
 pub mod geometry;
 pub mod hydrodynamics;
 pub mod hydrostatics;
+#[cfg(feature = "onboard")]
+pub mod onboard;
 pub mod plots;
 pub mod ranges;
 pub mod rules;
@@ -53,4 +55,5 @@ pub mod ship;
 pub mod statistics;
 pub mod timedomain;
 pub mod units;
+pub mod utc;
 pub mod waves;

@@ -6,15 +6,15 @@
 
 use super::Output;
 use super::gz::pick_condition;
-use crate::assessment::PreparedCondition;
-use crate::ranges;
-use crate::rules::loading;
-use crate::ship::Ship;
-use crate::timedomain::model::ModelOptions;
-use crate::timedomain::restoring::{SectionRestoring, StationWave};
-use crate::timedomain::simulate::SimulationOptions;
-use crate::waves::{Realization, SeaStateGrid, WaveSpec};
 use clap::Args;
+use paroll::assessment::PreparedCondition;
+use paroll::ranges;
+use paroll::rules::loading;
+use paroll::ship::Ship;
+use paroll::timedomain::model::ModelOptions;
+use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+use paroll::timedomain::simulate::SimulationOptions;
+use paroll::waves::{Realization, SeaStateGrid, WaveSpec};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -77,11 +77,11 @@ struct BuildDbBench {
 /// Runs a small real build and projects it onto the default grid (Sec 1 [3.2]).
 fn bench_build_db(
     ship: &Ship,
-    cond: &crate::ship::Condition,
+    cond: &paroll::ship::Condition,
     args: &BenchArgs,
 ) -> anyhow::Result<BuildDbBench> {
-    use crate::assessment::build::{BuildRequest, Silent, build_database};
-    use crate::assessment::grid::{AssessmentConfig, ConditionSet, Grid};
+    use paroll::assessment::build::{BuildRequest, Silent, build_database};
+    use paroll::assessment::grid::{AssessmentConfig, ConditionSet, Grid};
     let mut cfg = AssessmentConfig::default();
     cfg.conditions.set = ConditionSet::List(vec![cond.name.clone()]);
     cfg.sea_states.tz_s = Some(vec![args.tz_s]);

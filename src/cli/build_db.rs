@@ -3,16 +3,16 @@
 //! shards of a cluster run into the file a single run makes.
 
 use super::Output;
-use crate::assessment::build::{self, BuildProgress, BuildRequest, BuildSummary};
-use crate::assessment::grid::{AssessmentConfig, ConditionSet, Grid};
-use crate::database::{self, Database, ShardInfo};
-use crate::ranges;
-use crate::ship::Ship;
 use clap::Args;
 use indicatif::{ProgressBar, ProgressStyle};
+use paroll::assessment::build::{self, BuildProgress, BuildRequest, BuildSummary};
+use paroll::assessment::grid::{AssessmentConfig, ConditionSet, Grid};
+use paroll::database::{self, Database, ShardInfo};
+use paroll::ranges;
+use paroll::ship::Ship;
 use std::path::PathBuf;
 use std::sync::Mutex;
-use std::time::{Instant, SystemTime, UNIX_EPOCH};
+use std::time::Instant;
 
 /// Arguments of `paroll build-db`.
 #[derive(Debug, Args)]
@@ -91,31 +91,7 @@ pub struct MergeDbArgs {
 
 /// The present time as RFC 3339 UTC, to the second.
 pub fn now_rfc3339() -> String {
-    let secs = SystemTime::now()
-        .duration_since(UNIX_EPOCH)
-        .map_or(0, |d| d.as_secs()) as i64;
-    rfc3339(secs)
-}
-
-/// Seconds since 1970-01-01T00:00:00Z as RFC 3339 UTC.
-fn rfc3339(secs: i64) -> String {
-    let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
-    // Civil date from days since 1970-01-01 (H. Hinnant's algorithm).
-    let z = days + 719_468;
-    let era = z.div_euclid(146_097);
-    let doe = z - era * 146_097;
-    let yoe = (doe - doe / 1460 + doe / 36_524 - doe / 146_096) / 365;
-    let doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-    let mp = (5 * doy + 2) / 153;
-    let d = doy - (153 * mp + 2) / 5 + 1;
-    let m = if mp < 10 { mp + 3 } else { mp - 9 };
-    let y = yoe + era * 400 + i64::from(m <= 2);
-    format!(
-        "{y:04}-{m:02}-{d:02}T{:02}:{:02}:{:02}Z",
-        rem / 3600,
-        rem / 60 % 60,
-        rem % 60
-    )
+    paroll::utc::format_rfc3339(paroll::utc::now_unix_s())
 }
 
 /// Checks an RFC 3339 UTC time stamp (what `--created` takes), as the database does.
@@ -407,8 +383,6 @@ mod tests {
         }
         assert!(check_created("2026-12-16T06:00:00Z").is_ok());
         assert!(check_created("2026-12-16 06:00").is_err());
-        assert_eq!(rfc3339(1_700_000_000), "2023-11-14T22:13:20Z");
-        assert_eq!(rfc3339(951_782_400), "2000-02-29T00:00:00Z");
         let now = now_rfc3339();
         assert!(check_created(&now).is_ok(), "{now}");
     }

@@ -3,10 +3,10 @@
 //! optionally the figures of App 3 (Fig 2, Fig 3).
 
 use super::Output;
-use crate::plots::{self, rule_figures};
-use crate::rules::{criterion, loading, preliminary};
-use crate::ship::Ship;
 use clap::Args;
+use paroll::plots::{self, rule_figures};
+use paroll::rules::{criterion, loading, preliminary};
+use paroll::ship::Ship;
 use std::path::PathBuf;
 
 /// Arguments of `paroll check`.

@@ -8,13 +8,13 @@
 //! equivalent damping printed here is the one they apply.
 
 use super::Output;
-use crate::damping::coefficients::{self, EvaluationPoint, ViscousRollDamping};
-use crate::hydrodynamics::rao::{self, MassProperties, Waterplane};
-use crate::hydrodynamics::strip::{StripModel, StripOptions};
-use crate::ranges;
-use crate::ship::{Condition, Ship};
 use anyhow::Context;
 use clap::Args;
+use paroll::damping::coefficients::{self, EvaluationPoint, ViscousRollDamping};
+use paroll::hydrodynamics::rao::{self, MassProperties, Waterplane};
+use paroll::hydrodynamics::strip::{StripModel, StripOptions};
+use paroll::ranges;
+use paroll::ship::{Condition, Ship};
 use std::path::PathBuf;
 
 /// Arguments of `paroll damping`.

@@ -4,10 +4,10 @@
 //! speed, from the closest polar plot of Sec 1 [4.3.3]).
 
 use super::Output;
-use crate::database::{CellStatus, Database, Query, Verdict};
-use crate::plots::{self, polar::PolarPlot};
-use crate::waves::PM_TP_OVER_TZ;
 use clap::{Args, Subcommand};
+use paroll::database::{CellStatus, Database, Query, Verdict};
+use paroll::plots::{self, polar::PolarPlot};
+use paroll::waves::PM_TP_OVER_TZ;
 use std::path::{Path, PathBuf};
 
 /// `paroll db`: inspect a database file.
@@ -113,12 +113,12 @@ pub fn run(args: &DbArgs, out: &Output) -> anyhow::Result<()> {
             if csv.as_os_str() == "-" {
                 let stdout = std::io::stdout();
                 let mut w = std::io::BufWriter::new(stdout.lock());
-                crate::database::export_csv(&d, &mut w)?;
+                paroll::database::export_csv(&d, &mut w)?;
             } else {
                 let f = std::fs::File::create(csv)
                     .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", csv.display()))?;
                 let mut w = std::io::BufWriter::new(f);
-                crate::database::export_csv(&d, &mut w)?;
+                paroll::database::export_csv(&d, &mut w)?;
                 if !out.json {
                     println!("wrote {} ({} cells)", csv.display(), d.dims().n_cells());
                 }
@@ -397,9 +397,9 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
         "--heading-deg must be finite, got {}",
         args.heading_deg
     );
-    crate::ranges::SPEED_KN.check("--speed-kn", args.speed_kn)?;
-    crate::ranges::HS_M.check("--hs-m", args.hs_m)?;
-    crate::ranges::TZ_S.check("--tz-s/--tp-s", tz)?;
+    paroll::ranges::SPEED_KN.check("--speed-kn", args.speed_kn)?;
+    paroll::ranges::HS_M.check("--hs-m", args.hs_m)?;
+    paroll::ranges::TZ_S.check("--tz-s/--tp-s", tz)?;
     let db = open(&args.db)?;
     let h = db.header();
     anyhow::ensure!(
@@ -426,7 +426,7 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
                   "speed_kn": args.speed_kn, "conservative": args.conservative},
         "plot": {"condition": cond.name, "gm_m": p.condition.value, "gm_distance_m": p.condition.distance,
                  "tz_s": p.tz.value, "tz_distance_s": p.tz.distance, "hs_m": p.hs.value, "hs_distance_m": p.hs.distance,
-                 "moved_inside_contour": p.flags.has(crate::database::LookupFlags::HS_MOVED_INSIDE_CONTOUR)},
+                 "moved_inside_contour": p.flags.has(paroll::database::LookupFlags::HS_MOVED_INSIDE_CONTOUR)},
         "cell": {"heading_deg": a.headings_deg[r.heading_index], "speed_kn": a.speeds_kn[r.speed_index],
                  "mirrored": r.mirrored, "status": r.status.name(),
                  "theta_sh_deg": if r.theta_sh_deg.is_finite() { Some(r.theta_sh_deg as f64) } else { None }},
@@ -468,7 +468,7 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
             p.hs.value,
             p.hs.value - args.hs_m,
             if p.flags
-                .has(crate::database::LookupFlags::HS_MOVED_INSIDE_CONTOUR)
+                .has(paroll::database::LookupFlags::HS_MOVED_INSIDE_CONTOUR)
             {
                 " — the sea state is above the Tab 2 contour: the highest Hs under it is used"
             } else {

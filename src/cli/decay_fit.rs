@@ -4,11 +4,11 @@
 //! measured against fitted.
 
 use super::Output;
-use crate::damping::decay::{
-    self, AngleUnit, CsvOptions, DecayAnalysis, DecayOptions, DecayParameters,
-};
 use anyhow::Context;
 use clap::{Args, ValueEnum};
+use paroll::damping::decay::{
+    self, AngleUnit, CsvOptions, DecayAnalysis, DecayOptions, DecayParameters,
+};
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 
@@ -46,7 +46,7 @@ pub struct DecayFitArgs {
     #[arg(long)]
     pub volume_m3: Option<f64>,
     /// Full-scale water density, kg/m³.
-    #[arg(long, default_value_t = crate::units::RHO_SEA)]
+    #[arg(long, default_value_t = paroll::units::RHO_SEA)]
     pub rho: f64,
     /// Roll amplitudes for the equivalent linear damping, deg (comma-separated).
     #[arg(long, value_delimiter = ',', default_value = "5,10,20")]
@@ -134,7 +134,7 @@ pub fn run(args: &DecayFitArgs, out: &Output) -> anyhow::Result<()> {
     let full = model.to_full_scale(args.scale);
     let dimensional = match (args.gm_m, args.volume_m3) {
         (Some(gm), Some(v)) => {
-            let c44 = args.rho * crate::units::G * v * gm;
+            let c44 = args.rho * paroll::units::G * v * gm;
             let lq = full.dimensional(c44);
             Some(serde_json::json!({
                 "c44_nm_per_rad": c44,
@@ -159,7 +159,7 @@ pub fn run(args: &DecayFitArgs, out: &Output) -> anyhow::Result<()> {
                 "damping_ratio": full.equivalent_damping_ratio(phi),
             });
             if let (Some(gm), Some(vol)) = (args.gm_m, args.volume_m3) {
-                let lq = full.dimensional(args.rho * crate::units::G * vol * gm);
+                let lq = full.dimensional(args.rho * paroll::units::G * vol * gm);
                 v["b_eq_nms"] = lq.equivalent_linear(full.omega0_rad_s, phi).into();
             }
             v
@@ -234,7 +234,7 @@ pub fn run(args: &DecayFitArgs, out: &Output) -> anyhow::Result<()> {
             a.froude.r_squared
         );
         if let (Some(gm), Some(v)) = (args.gm_m, args.volume_m3) {
-            let c44 = args.rho * crate::units::G * v * gm;
+            let c44 = args.rho * paroll::units::G * v * gm;
             let lq = full.dimensional(c44);
             println!(
                 "  full scale (C44 = ρg∇GM = {:.4e} N·m/rad, I44+A44 = {:.4e} kg·m²): B1 = {:.4e} N·m·s/rad, B2 = {:.4e} N·m·s²/rad² (wave damping included)",
@@ -248,7 +248,7 @@ pub fn run(args: &DecayFitArgs, out: &Output) -> anyhow::Result<()> {
             let phi = ad.to_radians();
             print!("  at {ad:>5.1}°: equivalent damping ratio ζ = {:.5}", full.equivalent_damping_ratio(phi));
             if let (Some(gm), Some(v)) = (args.gm_m, args.volume_m3) {
-                let lq = full.dimensional(args.rho * crate::units::G * v * gm);
+                let lq = full.dimensional(args.rho * paroll::units::G * v * gm);
                 print!(", B_eq = {:.4e} N·m·s/rad", lq.equivalent_linear(full.omega0_rad_s, phi));
             }
             println!();
@@ -261,7 +261,7 @@ pub fn run(args: &DecayFitArgs, out: &Output) -> anyhow::Result<()> {
 
 fn plot(rec: &decay::DecayRecord, a: &DecayAnalysis, path: &Path) -> anyhow::Result<()> {
     use plotters::prelude::*;
-    crate::plots::register_fonts();
+    paroll::plots::register_fonts();
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)
             .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;

@@ -3,11 +3,11 @@
 //! amidships and the trough amidships, plus GM over one wave passage.
 
 use super::Output;
-use crate::hydrostatics::{self, Floating, GzPoint, TrimMode, Wave};
-use crate::plots::{self, rule_figures::GzFigure};
-use crate::ranges;
-use crate::ship::{Condition, Ship};
 use clap::Args;
+use paroll::hydrostatics::{self, Floating, GzPoint, TrimMode, Wave};
+use paroll::plots::{self, rule_figures::GzFigure};
+use paroll::ranges;
+use paroll::ship::{Condition, Ship};
 use std::path::PathBuf;
 
 /// The trim convention of the GZ curve (`--trim`).

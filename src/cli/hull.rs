@@ -3,11 +3,11 @@
 //! tools (CSV offsets in paroll's own format, ASCII STL).
 
 use super::Output;
-use crate::geometry::mesh::area_vector;
-use crate::plots::{self, rule_figures::BodyPlanFigure};
-use crate::ship::Ship;
 use anyhow::Context;
 use clap::Args;
+use paroll::geometry::mesh::area_vector;
+use paroll::plots::{self, rule_figures::BodyPlanFigure};
+use paroll::ship::Ship;
 use std::io::Write;
 use std::path::PathBuf;
 

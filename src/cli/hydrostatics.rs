@@ -1,10 +1,10 @@
 //! `paroll hydrostatics`: the hydrostatic table of a ship at a list of drafts (calm water).
 
 use super::Output;
-use crate::hydrostatics::Hydrostatics;
-use crate::ranges;
-use crate::ship::Ship;
 use clap::Args;
+use paroll::hydrostatics::Hydrostatics;
+use paroll::ranges;
+use paroll::ship::Ship;
 use std::path::PathBuf;
 
 /// Arguments of `paroll hydrostatics`.

@@ -2,9 +2,9 @@
 //! the booklet conditions with the App 2 [3.3.2] balance checks.
 
 use super::Output;
-use crate::rules::loading;
-use crate::ship::Ship;
 use clap::Args;
+use paroll::rules::loading;
+use paroll::ship::Ship;
 use std::path::PathBuf;
 
 /// Arguments of `paroll loading`.
@@ -20,7 +20,7 @@ pub struct LoadingArgs {
 
 /// Runs the command.
 pub fn run(args: &LoadingArgs, out: &Output) -> anyhow::Result<()> {
-    crate::ranges::DF_HZ.check("--df", args.df)?;
+    paroll::ranges::DF_HZ.check("--df", args.df)?;
     let ship = Ship::load(&args.ship)?;
     let booklet = ship.conditions()?;
     let lc = loading::loading_conditions(&ship, &booklet, args.df)?;

@@ -3,7 +3,7 @@
 //! prints exactly one JSON document on stdout (snake_case keys, units in key names where not SI);
 //! logs go to stderr through `tracing`.
 //!
-//! Every command checks its arguments against the shared ranges of [`crate::ranges`] at the top
+//! Every command checks its arguments against the shared ranges of [`paroll::ranges`] at the top
 //! of `run`, before it loads the ship or builds any model, so a wrong argument is refused at
 //! once and a request whose size is far beyond any use is refused with its size. Exit status:
 //! 0 success, 2 a usage error (unknown option, missing value, a value that does not parse:
@@ -26,8 +26,8 @@ pub mod seastates;
 pub mod simulate;
 pub mod waves;
 
-use crate::ranges;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
+use paroll::ranges;
 use std::process::ExitCode;
 
 /// The wave period of an irregular sea, as Tz or as the PM peak period Tp (App 3 gives Tp).
@@ -48,7 +48,7 @@ impl PeriodArgs {
         match (self.tz_s, self.tp_s, default) {
             (Some(t), None, _) => Ok(ranges::TZ_S.check("--tz-s", t)?),
             (None, Some(tp), _) => {
-                Ok(ranges::TP_S.check("--tp-s", tp)? / crate::waves::PM_TP_OVER_TZ)
+                Ok(ranges::TP_S.check("--tp-s", tp)? / paroll::waves::PM_TP_OVER_TZ)
             }
             (None, None, Some(d)) => Ok(d),
             _ => anyhow::bail!("give the wave period as --tz-s or --tp-s"),

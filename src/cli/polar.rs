@@ -5,13 +5,13 @@
 
 use super::Output;
 use super::gz::pick_condition;
-use crate::assessment::{self, AssessmentOptions, LevelOutcome};
-use crate::plots::{self, polar::PolarPlot};
-use crate::ranges;
-use crate::rules::criterion::roll_criterion;
-use crate::ship::Ship;
-use crate::waves::PM_TP_OVER_TZ;
 use clap::Args;
+use paroll::assessment::{self, AssessmentOptions, LevelOutcome};
+use paroll::plots::{self, polar::PolarPlot};
+use paroll::ranges;
+use paroll::rules::criterion::roll_criterion;
+use paroll::ship::Ship;
+use paroll::waves::PM_TP_OVER_TZ;
 use std::path::PathBuf;
 
 /// Arguments of `paroll polar`.

@@ -3,18 +3,18 @@
 //! or PNG plot, and the radiation/excitation coefficient set for the time-domain model.
 
 use super::Output;
-use crate::hydrodynamics::Dof;
-use crate::hydrodynamics::bem_import::{self, BemImport};
-use crate::hydrodynamics::rao::{
+use anyhow::{Context, bail};
+use clap::Args;
+use paroll::hydrodynamics::Dof;
+use paroll::hydrodynamics::bem_import::{self, BemImport};
+use paroll::hydrodynamics::rao::{
     self, DEFAULT_ROLL_DAMPING_RATIO, HydroSource, MassProperties, Rao, RaoRequest, RollDamping,
     Waterplane,
 };
-use crate::hydrodynamics::strip::{StripModel, StripOptions};
-use crate::ranges;
-use crate::ship::Ship;
-use crate::units::{G, kn_to_ms};
-use anyhow::{Context, bail};
-use clap::Args;
+use paroll::hydrodynamics::strip::{StripModel, StripOptions};
+use paroll::ranges;
+use paroll::ship::Ship;
+use paroll::units::{G, kn_to_ms};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use tracing::info;
@@ -613,7 +613,7 @@ fn plot(path: &Path, ship: &str, args: &RaoArgs, dofs: &[Dof], rows: &[Row]) -> 
         .unwrap_or_default();
     let size = (900, 560);
     // Both backends measure text with the registered font (plotters' ab_glyph feature).
-    crate::plots::register_fonts();
+    paroll::plots::register_fonts();
     if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir)?;
     }

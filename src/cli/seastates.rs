@@ -2,9 +2,9 @@
 //! under the Tab 2 contour, for each Tz).
 
 use super::Output;
-use crate::waves::{SeaState, SeaStateGrid};
 use anyhow::Context;
 use clap::Args;
+use paroll::waves::{SeaState, SeaStateGrid};
 
 /// Arguments of `paroll seastates`.
 #[derive(Debug, Args)]
@@ -25,9 +25,9 @@ pub struct SeastatesArgs {
 
 /// Runs the command.
 pub fn run(args: &SeastatesArgs, out: &Output) -> anyhow::Result<()> {
-    crate::ranges::HS_M.check("--hs-min-m", args.hs_min_m)?;
-    crate::ranges::HS_STEP_M.check("--hs-step-m", args.hs_step_m)?;
-    crate::ranges::TZ_S.check_all("--tz-s", &args.tz_s)?;
+    paroll::ranges::HS_M.check("--hs-min-m", args.hs_min_m)?;
+    paroll::ranges::HS_STEP_M.check("--hs-step-m", args.hs_step_m)?;
+    paroll::ranges::TZ_S.check_all("--tz-s", &args.tz_s)?;
     let mut grid = SeaStateGrid::new(args.hs_min_m, args.hs_step_m, args.include_contour)
         .context("--hs-min-m, --hs-step-m")?;
     if !args.tz_s.is_empty() {
@@ -74,7 +74,7 @@ pub fn run(args: &SeastatesArgs, out: &Output) -> anyhow::Result<()> {
             println!(
                 "{:>6.1} {:>7.2} {:>10.1} {:>4}  {}",
                 tz,
-                crate::waves::PM_TP_OVER_TZ * tz,
+                paroll::waves::PM_TP_OVER_TZ * tz,
                 hs_max,
                 hs.len(),
                 hs.join(" ")

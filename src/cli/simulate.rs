@@ -5,16 +5,16 @@
 
 use super::Output;
 use super::gz::pick_condition;
-use crate::assessment::PreparedCondition;
-use crate::plots::{self, Figure, legend, padded_range, xy_chart};
-use crate::ranges;
-use crate::ship::Ship;
-use crate::timedomain::model::ModelOptions;
-use crate::timedomain::restoring::SectionRestoring;
-use crate::timedomain::simulate::{Record, SimulationOptions};
-use crate::units::{G, kn_to_ms};
-use crate::waves::{EncounterComponent, EncounterField, Realization, WaveSpec};
 use clap::Args;
+use paroll::assessment::PreparedCondition;
+use paroll::plots::{self, Figure, legend, padded_range, xy_chart};
+use paroll::ranges;
+use paroll::ship::Ship;
+use paroll::timedomain::model::ModelOptions;
+use paroll::timedomain::restoring::SectionRestoring;
+use paroll::timedomain::simulate::{Record, SimulationOptions};
+use paroll::units::{G, kn_to_ms};
+use paroll::waves::{EncounterComponent, EncounterField, Realization, WaveSpec};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::io::Write;

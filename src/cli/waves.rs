@@ -4,16 +4,16 @@
 //! the record statistics.
 
 use super::Output;
-use crate::ranges;
-use crate::units::{KNOT, kn_to_ms};
-use crate::waves::kinematics::Quantity;
-use crate::waves::stats::{RecordStats, record_stats, welch_spectrum};
-use crate::waves::{
+use anyhow::{Context, bail};
+use clap::Args;
+use paroll::ranges;
+use paroll::units::{KNOT, kn_to_ms};
+use paroll::waves::kinematics::Quantity;
+use paroll::waves::stats::{RecordStats, record_stats, welch_spectrum};
+use paroll::waves::{
     Discretisation, EncounterField, FieldPoint, KinematicsTable, Outputs, Realization, Spectrum,
     Spreading, WaveSpec,
 };
-use anyhow::{Context, bail};
-use clap::Args;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
@@ -154,7 +154,7 @@ where
 }
 
 fn write_plots(dir: &Path, c: &SpectrumCurves) -> anyhow::Result<(PathBuf, PathBuf)> {
-    crate::plots::register_fonts();
+    paroll::plots::register_fonts();
     let svg = dir.join("spectrum.svg");
     let png = dir.join("spectrum.png");
     draw(SVGBackend::new(&svg, (900, 560)).into_drawing_area(), c)?;
@@ -326,7 +326,7 @@ pub fn run(args: &WavesArgs, out: &Output) -> anyhow::Result<()> {
     let theory: Vec<f64> = omega
         .iter()
         .map(|&w| {
-            hs2 * crate::waves::encounter::encounter_spectrum_short_crested(
+            hs2 * paroll::waves::encounter::encounter_spectrum_short_crested(
                 &spectrum, &spreading, speed, beta, w,
             )
         })
