@@ -16,6 +16,7 @@
 //! | [`assessment`] | one condition and sea state over headings × speeds: θsh per cell, the polar plot | Sec 1 [3.2]–[3.3], [4.1]–[4.2] |
 //! | [`rules`] | preliminary check, loading conditions, roll criterion | Sec 1 [1.2], [2.1], [4.1] |
 //! | [`plots`] | figures (SVG/PNG) with a bundled font, the two-colour polar plot | App 3 Fig 2–7, Sec 1 [4.2] |
+//! | [`guidance`] | onboard guidance from the database: β, closest polar plot, margins, safe alternatives, forecast look-ahead, bridge alerts, the MQTT payloads | Sec 1 [4.3] |
 //! | [`onboard`] | the onboard daemon's I/O (feature `onboard`): NMEA 0183 in, MQTT in and out, the daemon | Sec 1 [4.3] |
 //! | [`utc`] | UTC times: RFC 3339 text and Unix seconds | — |
 //! | [`ranges`] | the valid range of every quantity a user gives (Hs, Tz, heading, speed, steps, counts), defined once | — |
@@ -44,6 +45,7 @@ pub mod assessment;
 pub mod damping;
 pub mod database;
 pub mod geometry;
+pub mod guidance;
 pub mod hydrodynamics;
 pub mod hydrostatics;
 #[cfg(feature = "onboard")]

@@ -530,3 +530,11 @@ mod tests {
         assert!(check_count("--duration-s / --dt-s", "time steps", count_of(1e30), 10).is_err());
     }
 }
+
+/// Metacentric height GM of the present loading condition, (0, 20] m: a positive GM is the
+/// first condition of intact stability; 20 m is beyond any ship NR 667 applies to.
+pub const GM_M: Range = range("metacentric height GM", "m", 0.0, 20.0, false, true);
+
+/// A compass direction (course, heading, the direction waves come from), [0, 360] ° true,
+/// clockwise from north; 360 is north as 0 is.
+pub const COMPASS_DEG: Range = range("compass direction", "°", 0.0, 360.0, true, true);

@@ -7,7 +7,7 @@
 //! to up to three wave frequencies ([`wave_frequencies_for_encounter`]).
 
 use crate::units::G;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Encounter frequency ωe = ω − (ω²/g)·V·cos μ, rad/s (signed), NR 667 App 1 [3.1.3].
@@ -104,7 +104,7 @@ pub fn parametric_resonance_speed_cos_beta(tw_s: f64, t_roll_s: f64) -> f64 {
 }
 
 /// Side of the ship the waves come from.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum WaveSide {
     /// Exactly from ahead or astern.
@@ -116,7 +116,7 @@ pub enum WaveSide {
 }
 
 /// Waves relative to the ship, from the onboard (compass) quantities.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RelativeWave {
     /// NR 667 heading β, deg, in [0, 180]: 0 following, 180 head seas (symmetric in side).
     pub beta_deg: f64,

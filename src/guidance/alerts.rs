@@ -1,0 +1,661 @@
+//! Bridge alerts from the guidance (NR 667 Sec 1 [4.3.1]: "automatic alerts may warn when the
+//! ship is close to a region to avoid"), shaped for a bridge alert management system after
+//! IMO MSC.302(87) and IEC 62923-1:
+//!
+//! | id | name | priority | when |
+//! |---|---|---|---|
+//! | 3100 | `parametric-roll-forbidden` | warning | the ship is in a forbidden cell (Sec 1 [4.1.1]) |
+//! | 3101 | `parametric-roll-near` | caution | within the speed or course margin of one |
+//! | 3102 | `parametric-roll-forecast` | caution | the forecast enters one within the horizon (Sec 1 [4.3.4]) |
+//! | 3103 | `guidance-no-verdict` | caution | the present cell has no verdict (not computed, failed, outside the contour) |
+//! | 3110 | `input-heading` | system caution | heading stale or missing |
+//! | 3111 | `input-speed` | system caution | speed stale or missing |
+//! | 3112 | `input-sea-state` | system caution | sea state stale, missing or refused |
+//! | 3113 | `input-loading` | system caution | loading condition missing or refused |
+//! | 3114 | `database-unusable` | system caution | no database in use |
+//! | 3115 | `database-reload-refused` | system caution | a new database file was refused; the old one stays in use |
+//!
+//! States: `active_unacknowledged` → (ack) `active_acknowledged` → (condition gone) `cleared`;
+//! a warning whose condition goes before it is acknowledged is `rectified_unacknowledged` until
+//! acknowledged (then `cleared`), and is raised again if the condition returns. Cautions need no
+//! acknowledgement (IEC 62923-1): they clear when the condition goes (an acknowledgement of a
+//! caution is accepted and recorded).
+//!
+//! Chatter: the [`Monitor`] latches each condition with a hysteresis in speed and course (a
+//! warning ends only when the ship is allowed *and* that far from every forbidden cell; a
+//! caution only beyond its margin plus the hysteresis) and a minimum active time.
+
+use super::forecast::Outlook;
+use super::{Guidance, VerdictWord};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The alerts of the daemon.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum AlertKind {
+    /// In a forbidden cell.
+    ParametricRollForbidden,
+    /// Close to a forbidden cell.
+    ParametricRollNear,
+    /// The forecast enters a forbidden cell.
+    ParametricRollForecast,
+    /// No verdict for the present cell.
+    GuidanceNoVerdict,
+    /// Heading stale or missing.
+    InputHeading,
+    /// Speed stale or missing.
+    InputSpeed,
+    /// Sea state stale, missing or refused.
+    InputSeaState,
+    /// Loading condition missing or refused.
+    InputLoading,
+    /// No database in use.
+    DatabaseUnusable,
+    /// A new database file was refused.
+    DatabaseReloadRefused,
+}
+
+/// Alert priority (IEC 62923-1; the daemon raises no alarms: the rule's guidance is advisory).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Priority {
+    /// Immediate attention, acknowledgement required.
+    Warning,
+    /// Awareness; no acknowledgement required.
+    Caution,
+}
+
+/// Alert state (IEC 62923-1).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum AlertState {
+    /// The condition is present; not acknowledged.
+    ActiveUnacknowledged,
+    /// The condition is present; acknowledged.
+    ActiveAcknowledged,
+    /// The condition has gone; a warning not yet acknowledged.
+    RectifiedUnacknowledged,
+    /// The condition has gone and nothing is pending: the alert is over.
+    Cleared,
+}
+
+impl AlertKind {
+    /// Every alert, in id order.
+    pub const ALL: [AlertKind; 10] = [
+        AlertKind::ParametricRollForbidden,
+        AlertKind::ParametricRollNear,
+        AlertKind::ParametricRollForecast,
+        AlertKind::GuidanceNoVerdict,
+        AlertKind::InputHeading,
+        AlertKind::InputSpeed,
+        AlertKind::InputSeaState,
+        AlertKind::InputLoading,
+        AlertKind::DatabaseUnusable,
+        AlertKind::DatabaseReloadRefused,
+    ];
+
+    /// The stable numeric alert identifier.
+    pub fn id(self) -> u32 {
+        match self {
+            AlertKind::ParametricRollForbidden => 3100,
+            AlertKind::ParametricRollNear => 3101,
+            AlertKind::ParametricRollForecast => 3102,
+            AlertKind::GuidanceNoVerdict => 3103,
+            AlertKind::InputHeading => 3110,
+            AlertKind::InputSpeed => 3111,
+            AlertKind::InputSeaState => 3112,
+            AlertKind::InputLoading => 3113,
+            AlertKind::DatabaseUnusable => 3114,
+            AlertKind::DatabaseReloadRefused => 3115,
+        }
+    }
+
+    /// The stable name (kebab-case), as in the topics and payloads.
+    pub fn name(self) -> &'static str {
+        match self {
+            AlertKind::ParametricRollForbidden => "parametric-roll-forbidden",
+            AlertKind::ParametricRollNear => "parametric-roll-near",
+            AlertKind::ParametricRollForecast => "parametric-roll-forecast",
+            AlertKind::GuidanceNoVerdict => "guidance-no-verdict",
+            AlertKind::InputHeading => "input-heading",
+            AlertKind::InputSpeed => "input-speed",
+            AlertKind::InputSeaState => "input-sea-state",
+            AlertKind::InputLoading => "input-loading",
+            AlertKind::DatabaseUnusable => "database-unusable",
+            AlertKind::DatabaseReloadRefused => "database-reload-refused",
+        }
+    }
+
+    /// The alert of a name or a numeric id.
+    pub fn parse(s: &str) -> Option<AlertKind> {
+        let s = s.trim();
+        AlertKind::ALL
+            .into_iter()
+            .find(|k| k.name() == s || s.parse::<u32>().ok() == Some(k.id()))
+    }
+
+    /// Its priority.
+    pub fn priority(self) -> Priority {
+        match self {
+            AlertKind::ParametricRollForbidden => Priority::Warning,
+            _ => Priority::Caution,
+        }
+    }
+
+    /// A system alert (an input or the database, not the ship's situation).
+    pub fn is_system(self) -> bool {
+        self.id() >= 3110
+    }
+}
+
+/// One alert as published.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Alert {
+    /// Stable numeric identifier ([`AlertKind::id`]).
+    pub id: u32,
+    /// Stable name ([`AlertKind::name`]).
+    pub name: String,
+    /// Instance (1: the daemon raises each alert once).
+    pub instance: u32,
+    /// Warning or caution.
+    pub priority: Priority,
+    /// An alert about an input or the database.
+    pub system: bool,
+    /// IEC 62923-1 category: `B` (no direct control function at the display).
+    pub category: String,
+    /// The state.
+    pub state: AlertState,
+    /// What is wrong, for the officer of the watch.
+    pub text: String,
+    /// When the alert became active, RFC 3339 UTC.
+    pub raised_time: String,
+    /// When the state or text last changed, RFC 3339 UTC.
+    pub changed_time: String,
+    /// When acknowledged, RFC 3339 UTC.
+    pub acknowledged_time: Option<String>,
+    /// Who acknowledged (the `by` of the acknowledgement).
+    pub acknowledged_by: Option<String>,
+    /// Counts every change of state or text (IEC 61162-1 ALF revision counter).
+    pub revision: u32,
+    /// The guidance behind the alert (cell, θsh, margins, forecast time …).
+    pub context: serde_json::Value,
+}
+
+/// Why an acknowledgement was refused.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum AckError {
+    /// No such alert name or id.
+    #[error("no alert named or numbered \"{0}\"")]
+    Unknown(String),
+    /// The alert is not active or rectified (nothing to acknowledge).
+    #[error("alert {0} is not active")]
+    NotActive(String),
+    /// A different instance.
+    #[error("alert {name} has no instance {instance}")]
+    Instance {
+        /// Alert name.
+        name: String,
+        /// Instance asked for.
+        instance: u32,
+    },
+}
+
+/// The alerts and their states.
+#[derive(Debug, Clone, Default)]
+pub struct AlertBook {
+    alerts: BTreeMap<AlertKind, Alert>,
+}
+
+impl AlertBook {
+    /// Sets whether the condition of `kind` is present now, with its text and context; returns
+    /// the alert when its state or text changed.
+    pub fn set(
+        &mut self,
+        kind: AlertKind,
+        present: bool,
+        text: &str,
+        context: serde_json::Value,
+        now_unix_s: f64,
+    ) -> Option<Alert> {
+        let now = crate::utc::format_rfc3339(now_unix_s);
+        let existing = self.alerts.get_mut(&kind);
+        match existing {
+            None if !present => None,
+            None => {
+                let a = Alert {
+                    id: kind.id(),
+                    name: kind.name().into(),
+                    instance: 1,
+                    priority: kind.priority(),
+                    system: kind.is_system(),
+                    category: "B".into(),
+                    state: AlertState::ActiveUnacknowledged,
+                    text: text.into(),
+                    raised_time: now.clone(),
+                    changed_time: now,
+                    acknowledged_time: None,
+                    acknowledged_by: None,
+                    revision: 1,
+                    context,
+                };
+                self.alerts.insert(kind, a.clone());
+                Some(a)
+            }
+            Some(a) => {
+                use AlertState::*;
+                let next = match (a.state, present) {
+                    (ActiveUnacknowledged | ActiveAcknowledged, true) => a.state,
+                    (Cleared | RectifiedUnacknowledged, true) => ActiveUnacknowledged,
+                    (ActiveUnacknowledged, false) if kind.priority() == Priority::Warning => {
+                        RectifiedUnacknowledged
+                    }
+                    (ActiveUnacknowledged | ActiveAcknowledged, false) => Cleared,
+                    (RectifiedUnacknowledged | Cleared, false) => a.state,
+                };
+                let text_changed = present && a.text != text;
+                if next == a.state && !text_changed {
+                    return None;
+                }
+                if next == ActiveUnacknowledged && a.state != ActiveUnacknowledged {
+                    a.raised_time = now.clone();
+                    a.acknowledged_time = None;
+                    a.acknowledged_by = None;
+                }
+                if present {
+                    a.text = text.into();
+                    a.context = context;
+                }
+                a.state = next;
+                a.changed_time = now;
+                a.revision = a.revision.wrapping_add(1);
+                Some(a.clone())
+            }
+        }
+    }
+
+    /// Acknowledges an alert by name or numeric id (`instance` 1 or none); returns it changed.
+    pub fn acknowledge(
+        &mut self,
+        alert: &str,
+        instance: Option<u32>,
+        by: &str,
+        now_unix_s: f64,
+    ) -> Result<Alert, AckError> {
+        let kind = AlertKind::parse(alert).ok_or_else(|| AckError::Unknown(alert.into()))?;
+        if let Some(i) = instance.filter(|&i| i != 1) {
+            return Err(AckError::Instance {
+                name: kind.name().into(),
+                instance: i,
+            });
+        }
+        let a = self
+            .alerts
+            .get_mut(&kind)
+            .ok_or_else(|| AckError::NotActive(kind.name().into()))?;
+        let next = match a.state {
+            AlertState::ActiveUnacknowledged => AlertState::ActiveAcknowledged,
+            AlertState::RectifiedUnacknowledged => AlertState::Cleared,
+            _ => return Err(AckError::NotActive(kind.name().into())),
+        };
+        let now = crate::utc::format_rfc3339(now_unix_s);
+        a.state = next;
+        a.acknowledged_time = Some(now.clone());
+        a.acknowledged_by = Some(by.chars().take(64).collect());
+        a.changed_time = now;
+        a.revision = a.revision.wrapping_add(1);
+        Ok(a.clone())
+    }
+
+    /// The alert of `kind`, if it was ever raised.
+    pub fn get(&self, kind: AlertKind) -> Option<&Alert> {
+        self.alerts.get(&kind)
+    }
+
+    /// The alerts not cleared, in id order.
+    pub fn pending(&self) -> Vec<Alert> {
+        self.alerts
+            .values()
+            .filter(|a| a.state != AlertState::Cleared)
+            .cloned()
+            .collect()
+    }
+
+    /// Every alert ever raised, with its last state, in id order.
+    pub fn all(&self) -> impl Iterator<Item = &Alert> {
+        self.alerts.values()
+    }
+}
+
+/// Margins and hysteresis of the alerts.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AlertConfig {
+    /// Caution when a speed change of less than this enters a forbidden cell, kn.
+    pub caution_speed_margin_kn: f64,
+    /// Caution when a course change of less than this enters a forbidden cell, deg.
+    pub caution_course_margin_deg: f64,
+    /// A condition ends only this much beyond its threshold in speed, kn.
+    pub hysteresis_speed_kn: f64,
+    /// … and in course, deg.
+    pub hysteresis_course_deg: f64,
+    /// A raised condition stays at least this long, s.
+    pub min_active_s: f64,
+    /// Caution when the forecast enters a forbidden cell within this time, s.
+    pub forecast_horizon_s: f64,
+}
+
+impl Default for AlertConfig {
+    fn default() -> Self {
+        AlertConfig {
+            caution_speed_margin_kn: 2.0,
+            caution_course_margin_deg: 10.0,
+            hysteresis_speed_kn: 0.5,
+            hysteresis_course_deg: 3.0,
+            min_active_s: 10.0,
+            forecast_horizon_s: 6.0 * 3600.0,
+        }
+    }
+}
+
+/// What is known now, for [`Monitor::update`]: each input `Ok` or the reason it is unusable.
+#[derive(Debug, Clone, Copy)]
+pub struct Inputs<'a> {
+    /// The guidance, when every input of it is usable.
+    pub guidance: Option<&'a Guidance>,
+    /// The forecast ahead, if a forecast is known.
+    pub outlook: Option<&'a Outlook>,
+    /// Heading: usable, or why not.
+    pub heading: Result<(), &'a str>,
+    /// Speed.
+    pub speed: Result<(), &'a str>,
+    /// Sea state.
+    pub sea_state: Result<(), &'a str>,
+    /// Loading condition.
+    pub loading: Result<(), &'a str>,
+    /// Database in use.
+    pub database: Result<(), &'a str>,
+    /// A refused reload, with its reason, while it is the latest word about the file.
+    pub reload_refused: Option<&'a str>,
+}
+
+/// A condition latched with a hysteresis and a minimum active time.
+#[derive(Debug, Clone, Copy, Default)]
+struct Latch {
+    on: bool,
+    since_unix_s: f64,
+}
+
+impl Latch {
+    /// On when `raise`; off when `release` and on for at least `min_s`.
+    fn step(&mut self, raise: bool, release: bool, now: f64, min_s: f64) -> bool {
+        if !self.on && raise {
+            self.on = true;
+            self.since_unix_s = now;
+        } else if self.on && !raise && release && now - self.since_unix_s >= min_s {
+            self.on = false;
+        }
+        self.on
+    }
+}
+
+/// Turns guidance and input states into alerts (pure: the time is an argument).
+#[derive(Debug, Clone, Default)]
+pub struct Monitor {
+    /// The margins and hysteresis.
+    pub config: AlertConfig,
+    /// The alerts.
+    pub book: AlertBook,
+    forbidden: Latch,
+    near: Latch,
+}
+
+/// A margin in deg or kn with no forbidden cell as +∞.
+fn margin(m: Option<f64>) -> f64 {
+    m.unwrap_or(f64::INFINITY)
+}
+
+/// The compact guidance behind an alert.
+pub fn context_of(g: &Guidance) -> serde_json::Value {
+    serde_json::json!({
+        "course_true_deg": g.situation.course_true_deg,
+        "speed_kn": g.situation.speed_kn,
+        "beta_deg": g.relative.beta_deg,
+        "hs_m": g.situation.sea.hs_m,
+        "tz_s": g.situation.sea.tz_s,
+        "gm_m": g.situation.gm_m,
+        "plot": {"condition": g.plot.condition, "hs_m": g.plot.hs_m, "tz_s": g.plot.tz_s},
+        "cell": {"speed_kn": g.cell.speed_kn, "heading_deg": g.cell.heading_deg,
+                 "theta_sh_deg": g.cell.theta_sh_deg, "limit_deg": g.cell.limit_deg,
+                 "verdict": g.cell.verdict},
+        "margins": g.margins,
+    })
+}
+
+fn fmt_opt(x: Option<f64>, unit: &str) -> String {
+    x.map_or("–".into(), |v| format!("{v:.1}{unit}"))
+}
+
+impl Monitor {
+    /// A monitor with `config`.
+    pub fn new(config: AlertConfig) -> Monitor {
+        Monitor {
+            config,
+            ..Monitor::default()
+        }
+    }
+
+    /// Updates every alert from `inputs` at `now_unix_s`; returns the alerts that changed.
+    pub fn update(&mut self, now_unix_s: f64, inputs: &Inputs<'_>) -> Vec<Alert> {
+        let c = self.config;
+        let mut changed = Vec::new();
+        let mut set = |book: &mut AlertBook, k, present, text: &str, ctx| {
+            if let Some(a) = book.set(k, present, text, ctx, now_unix_s) {
+                changed.push(a);
+            }
+        };
+        let none = serde_json::Value::Null;
+        // The situation's alerts: judged only while a guidance exists (stale inputs keep them as
+        // they were, and raise their own system cautions).
+        if let Some(g) = inputs.guidance {
+            let m = g.margins;
+            let forbidden_now = g.cell.verdict == VerdictWord::Forbidden;
+            let clear_of_forbidden = !forbidden_now
+                && margin(m.speed_kn) >= c.hysteresis_speed_kn
+                && margin(m.course_deg()) >= c.hysteresis_course_deg;
+            let fb = self.forbidden.step(
+                forbidden_now,
+                clear_of_forbidden,
+                now_unix_s,
+                c.min_active_s,
+            );
+            let near_now = !fb
+                && (margin(m.speed_kn) < c.caution_speed_margin_kn
+                    || margin(m.course_deg()) < c.caution_course_margin_deg);
+            let far = margin(m.speed_kn) >= c.caution_speed_margin_kn + c.hysteresis_speed_kn
+                && margin(m.course_deg()) >= c.caution_course_margin_deg + c.hysteresis_course_deg;
+            let nr = self
+                .near
+                .step(near_now, far || fb, now_unix_s, c.min_active_s);
+            let ctx = context_of(g);
+            let theta = fmt_opt(g.cell.theta_sh_deg, "°");
+            let limit = fmt_opt(g.cell.limit_deg, "°");
+            let text = format!(
+                "Parametric roll: region to avoid (β {:.0}°, {:.0} kn cell: θsh {theta} ≥ {limit})",
+                g.cell.heading_deg, g.cell.speed_kn
+            );
+            // While held by the hysteresis outside the region, the text stays what it was.
+            let text = match self.book.get(AlertKind::ParametricRollForbidden) {
+                Some(a) if fb && !forbidden_now && a.state != AlertState::Cleared => a.text.clone(),
+                _ => text,
+            };
+            set(
+                &mut self.book,
+                AlertKind::ParametricRollForbidden,
+                fb,
+                &text,
+                ctx.clone(),
+            );
+            // The text names the configured margins, not the changing distances (those are in
+            // the context), so it does not change while the ship moves.
+            let near_text = format!(
+                "Parametric roll: a region to avoid is within {:.1} kn of speed or {:.0}° of course",
+                c.caution_speed_margin_kn, c.caution_course_margin_deg
+            );
+            set(
+                &mut self.book,
+                AlertKind::ParametricRollNear,
+                nr,
+                &near_text,
+                ctx.clone(),
+            );
+            let no_verdict = g.cell.verdict == VerdictWord::NoVerdict;
+            set(
+                &mut self.book,
+                AlertKind::GuidanceNoVerdict,
+                no_verdict,
+                &format!(
+                    "No parametric-roll verdict for this situation (cell {}); keep to the plot's allowed region",
+                    g.cell.status
+                ),
+                ctx,
+            );
+        }
+        // The forecast.
+        let fc = inputs
+            .outlook
+            .and_then(|o| o.first_forbidden_step())
+            .filter(|s| s.in_s <= c.forecast_horizon_s);
+        match fc {
+            Some(s) => {
+                let text = format!(
+                    "Forecast: region to avoid at {} (Hs {:.1} m, Tz {:.1} s, β {:.0}°, {:.0} kn)",
+                    s.valid_time, s.sea.hs_m, s.sea.tz_s, s.beta_deg, s.speed_kn
+                );
+                let ctx = serde_json::to_value(s).unwrap_or(serde_json::Value::Null);
+                set(
+                    &mut self.book,
+                    AlertKind::ParametricRollForecast,
+                    true,
+                    &text,
+                    ctx,
+                );
+            }
+            None => set(
+                &mut self.book,
+                AlertKind::ParametricRollForecast,
+                false,
+                "",
+                none.clone(),
+            ),
+        }
+        // System cautions.
+        let sys = [
+            (AlertKind::InputHeading, inputs.heading, "Heading"),
+            (AlertKind::InputSpeed, inputs.speed, "Speed"),
+            (AlertKind::InputSeaState, inputs.sea_state, "Sea state"),
+            (AlertKind::InputLoading, inputs.loading, "Loading condition"),
+            (
+                AlertKind::DatabaseUnusable,
+                inputs.database,
+                "Roll database",
+            ),
+        ];
+        for (k, state, what) in sys {
+            let text = match state {
+                Ok(()) => String::new(),
+                Err(why) => format!("{what}: {why}; parametric-roll guidance not updated"),
+            };
+            set(&mut self.book, k, state.is_err(), &text, none.clone());
+        }
+        let text = inputs
+            .reload_refused
+            .map(|w| format!("New roll database refused ({w}); the previous one stays in use"))
+            .unwrap_or_default();
+        set(
+            &mut self.book,
+            AlertKind::DatabaseReloadRefused,
+            inputs.reload_refused.is_some(),
+            &text,
+            none,
+        );
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn ctx() -> serde_json::Value {
+        serde_json::Value::Null
+    }
+
+    #[test]
+    fn warning_states_follow_iec_62923() {
+        let mut b = AlertBook::default();
+        let k = AlertKind::ParametricRollForbidden;
+        let a = b.set(k, true, "in", ctx(), 0.0).expect("raised");
+        assert_eq!(a.state, AlertState::ActiveUnacknowledged);
+        assert!(
+            b.set(k, true, "in", ctx(), 1.0).is_none(),
+            "no change, no event"
+        );
+        let a = b.acknowledge("3100", None, "OOW", 2.0).expect("ack");
+        assert_eq!(a.state, AlertState::ActiveAcknowledged);
+        assert_eq!(a.acknowledged_by.as_deref(), Some("OOW"));
+        let a = b.set(k, false, "", ctx(), 3.0).expect("cleared");
+        assert_eq!(a.state, AlertState::Cleared);
+        // Rectified before acknowledgement, then acknowledged.
+        b.set(k, true, "in", ctx(), 4.0);
+        let a = b.set(k, false, "", ctx(), 5.0).expect("rectified");
+        assert_eq!(a.state, AlertState::RectifiedUnacknowledged);
+        let a = b.acknowledge(k.name(), Some(1), "OOW", 6.0).expect("ack");
+        assert_eq!(a.state, AlertState::Cleared);
+        assert!(b.pending().is_empty());
+        assert!(matches!(
+            b.acknowledge("3100", None, "x", 7.0),
+            Err(AckError::NotActive(_))
+        ));
+        assert!(matches!(
+            b.acknowledge("nope", None, "x", 7.0),
+            Err(AckError::Unknown(_))
+        ));
+        assert!(matches!(
+            b.acknowledge("3100", Some(2), "x", 7.0),
+            Err(AckError::Instance { .. })
+        ));
+    }
+
+    #[test]
+    fn cautions_clear_without_acknowledgement() {
+        let mut b = AlertBook::default();
+        let k = AlertKind::InputHeading;
+        b.set(k, true, "stale", ctx(), 0.0);
+        let a = b.set(k, false, "", ctx(), 1.0).expect("cleared");
+        assert_eq!(a.state, AlertState::Cleared);
+        assert_eq!(a.revision, 2);
+    }
+
+    #[test]
+    fn latch_holds_and_needs_release() {
+        let mut l = Latch::default();
+        assert!(l.step(true, false, 0.0, 10.0));
+        assert!(l.step(false, true, 5.0, 10.0), "held for min time");
+        assert!(l.step(false, false, 20.0, 10.0), "not released");
+        assert!(!l.step(false, true, 20.0, 10.0));
+    }
+
+    #[test]
+    fn ids_and_names_are_unique_and_parse() {
+        let mut ids: Vec<u32> = AlertKind::ALL.iter().map(|k| k.id()).collect();
+        ids.dedup();
+        assert_eq!(ids.len(), AlertKind::ALL.len());
+        for k in AlertKind::ALL {
+            assert_eq!(AlertKind::parse(k.name()), Some(k));
+            assert_eq!(AlertKind::parse(&k.id().to_string()), Some(k));
+            let json = serde_json::to_string(&k).expect("json");
+            assert_eq!(json, format!("\"{}\"", k.name()));
+        }
+    }
+}
