@@ -436,6 +436,14 @@ pub const MAX_WAVE_EVALUATIONS: u64 = 10_000_000_000;
 /// set for one Hs (78 cells × 20) six times over, about two hours on two cores.
 pub const MAX_REALIZATION_HOURS: u64 = 10_000;
 
+/// Metacentric height GM of the present loading condition, (0, 20] m: a positive GM is the
+/// first condition of intact stability; 20 m is beyond any ship NR 667 applies to.
+pub const GM_M: Range = range("metacentric height GM", "m", 0.0, 20.0, false, true);
+
+/// A compass direction (course, heading, the direction waves come from), [0, 360] ° true,
+/// clockwise from north; 360 is north as 0 is.
+pub const COMPASS_DEG: Range = range("compass direction", "°", 0.0, 360.0, true, true);
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -531,10 +539,3 @@ mod tests {
     }
 }
 
-/// Metacentric height GM of the present loading condition, (0, 20] m: a positive GM is the
-/// first condition of intact stability; 20 m is beyond any ship NR 667 applies to.
-pub const GM_M: Range = range("metacentric height GM", "m", 0.0, 20.0, false, true);
-
-/// A compass direction (course, heading, the direction waves come from), [0, 360] ° true,
-/// clockwise from north; 360 is north as 0 is.
-pub const COMPASS_DEG: Range = range("compass direction", "°", 0.0, 360.0, true, true);
