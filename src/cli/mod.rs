@@ -14,8 +14,12 @@ pub mod bench;
 pub mod build_db;
 pub mod check;
 pub mod damping;
+#[cfg(feature = "onboard")]
+pub mod daemon;
 pub mod db;
 pub mod decay_fit;
+#[cfg(feature = "onboard")]
+pub mod demo;
 pub mod gz;
 pub mod hull;
 pub mod hydrostatics;
@@ -177,6 +181,10 @@ pub enum Command {
     /// θsh and the verdict from a roll database at any sea state, heading and speed (closest
     /// polar plot of Sec 1 [4.3.3]).
     Query(db::QueryArgs),
+    /// The onboard guidance service (Sec 1 [4.3]): NMEA 0183 heading and speed, MQTT sea state,
+    /// loading and forecast in; guidance and bridge alerts out over MQTT.
+    #[cfg(feature = "onboard")]
+    Daemon(daemon::DaemonArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -224,6 +232,8 @@ pub fn main() -> ExitCode {
         Command::Db(a) => db::run(a, &out),
         Command::Plot(a) => db::run_plot(a, &out),
         Command::Query(a) => db::run_query(a, &out),
+        #[cfg(feature = "onboard")]
+        Command::Daemon(a) => daemon::run(a, &out),
         Command::Damping(a) => damping::run(a, &out),
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),

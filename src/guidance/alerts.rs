@@ -478,10 +478,14 @@ impl Monitor {
                 .near
                 .step(near_now, far || fb, now_unix_s, c.min_active_s);
             let ctx = context_of(g);
-            let theta = fmt_opt(g.cell.theta_sh_deg, "°");
             let limit = fmt_opt(g.cell.limit_deg, "°");
+            let why = match g.cell.theta_sh_deg {
+                Some(t) => format!("θsh {t:.1}° ≥ {limit}"),
+                None if g.cell.status == "capsized" => "capsizes".into(),
+                None => format!("over {limit} (Sec 1 [3.2.7])"),
+            };
             let text = format!(
-                "Parametric roll: region to avoid (β {:.0}°, {:.0} kn cell: θsh {theta} ≥ {limit})",
+                "Parametric roll: region to avoid (β {:.0}°, {:.0} kn cell: {why})",
                 g.cell.heading_deg, g.cell.speed_kn
             );
             // While held by the hysteresis outside the region, the text stays what it was.

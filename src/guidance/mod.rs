@@ -328,7 +328,8 @@ pub fn check_situation(s: &Situation) -> Result<(), GuidanceError> {
     Ok(())
 }
 
-fn check_options(o: &GuidanceOptions) -> Result<(), GuidanceError> {
+/// Checks the resolutions and clearances of `o`.
+pub fn check_options(o: &GuidanceOptions) -> Result<(), GuidanceError> {
     let ok = |x: f64, lo: f64, hi: f64| x.is_finite() && x >= lo && x <= hi;
     if !ok(o.speed_resolution_kn, 0.01, 5.0) || !ok(o.course_resolution_deg, 0.1, 30.0) {
         return Err(GuidanceError::Options(format!(
