@@ -1,0 +1,531 @@
+//! `paroll daemon` end to end (NR 667 Sec 1 [4.3]) through a real mosquitto broker with a
+//! password file and the ACL of tools/mosquitto/paroll.acl: NMEA 0183 over UDP along a track
+//! whose heading sweeps across the forbidden region of the test database
+//! (tests/guidance_common), the sea state and loading over MQTT, and, from a bridge subscriber:
+//! caution before entry, warning inside, no chatter on the boundary, acknowledgement, cleared
+//! after exit, the forecast caution naming its time, refused inputs counted without effect, a
+//! client without rights unable to change the sea state or acknowledge, the stale-heading
+//! caution, the state re-published after the broker restarts, and the clean shutdown.
+//!
+//! Needs mosquitto and mosquitto_passwd on the PATH (`apt-get install mosquitto`; `.ci/run`
+//! installs it).
+
+mod guidance_common;
+
+use paroll::onboard::config::{DaemonConfig, MqttConfig};
+use paroll::onboard::daemon::{self, Control};
+use paroll::onboard::mqtt::{self, MqttEvent};
+use rumqttc::{AsyncClient, QoS};
+use std::net::{TcpListener, UdpSocket};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+use tokio::sync::{mpsc, watch};
+
+fn free_port() -> u16 {
+    TcpListener::bind("127.0.0.1:0")
+        .and_then(|l| l.local_addr())
+        .map(|a| a.port())
+        .expect("a free port")
+}
+
+/// A mosquitto process on a loopback port, killed on drop.
+struct Broker {
+    conf: PathBuf,
+    port: u16,
+    child: Option<Child>,
+}
+
+impl Broker {
+    fn start(dir: &Path, port: u16) -> Broker {
+        let pw = dir.join("passwd");
+        for (i, (user, pass)) in [
+            ("paroll-daemon", "daemon-secret"),
+            ("wave-radar", "radar-secret"),
+            ("bridge", "bridge-secret"),
+            ("intruder", "intruder-secret"),
+        ]
+        .iter()
+        .enumerate()
+        {
+            let mut c = Command::new("mosquitto_passwd");
+            c.arg("-b");
+            if i == 0 {
+                c.arg("-c");
+            }
+            let ok = c
+                .arg(&pw)
+                .arg(user)
+                .arg(pass)
+                .status()
+                .expect("mosquitto_passwd not found: apt-get install mosquitto");
+            assert!(ok.success(), "mosquitto_passwd failed");
+        }
+        let acl = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/mosquitto/paroll.acl");
+        let conf = dir.join("mosquitto.conf");
+        std::fs::write(
+            &conf,
+            format!(
+                "listener {port} 127.0.0.1\nallow_anonymous false\npassword_file {}\nacl_file {}\npersistence false\n",
+                pw.display(),
+                acl.display()
+            ),
+        )
+        .expect("write mosquitto.conf");
+        let mut b = Broker {
+            conf,
+            port,
+            child: None,
+        };
+        b.spawn();
+        b
+    }
+
+    fn spawn(&mut self) {
+        let child = Command::new("mosquitto")
+            .arg("-c")
+            .arg(&self.conf)
+            .stdout(Stdio::null())
+            .stderr(Stdio::null())
+            .spawn()
+            .expect("mosquitto not found: apt-get install mosquitto");
+        self.child = Some(child);
+        let t0 = Instant::now();
+        while std::net::TcpStream::connect(("127.0.0.1", self.port)).is_err() {
+            assert!(
+                t0.elapsed() < Duration::from_secs(10),
+                "mosquitto did not start"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    fn kill(&mut self) {
+        if let Some(mut c) = self.child.take() {
+            let _ = c.kill();
+            let _ = c.wait();
+        }
+    }
+}
+
+impl Drop for Broker {
+    fn drop(&mut self) {
+        self.kill();
+    }
+}
+
+/// Every message a client received: (when, topic, payload).
+type Log = Arc<Mutex<Vec<(Instant, String, String)>>>;
+
+/// A client of `user` that subscribes to `topics` on every (re)connection and logs what comes.
+fn client(port: u16, user: &str, pass: &str, topics: &[&str]) -> (AsyncClient, Log) {
+    let cfg = MqttConfig {
+        port,
+        username: Some(user.into()),
+        password: Some(pass.into()),
+        ..MqttConfig::default()
+    };
+    let (c, ev) = mqtt::connect(&cfg, &format!("test-{user}"), None).expect("options");
+    let (tx, mut rx) = mpsc::channel(1024);
+    tokio::spawn(mqtt::drive(ev, tx));
+    let log: Log = Arc::default();
+    let (c2, log2) = (c.clone(), log.clone());
+    let topics: Vec<String> = topics.iter().map(|t| t.to_string()).collect();
+    tokio::spawn(async move {
+        while let Some(e) = rx.recv().await {
+            match e {
+                MqttEvent::Connected => {
+                    for t in &topics {
+                        let _ = c2.subscribe(t.clone(), QoS::AtLeastOnce).await;
+                    }
+                }
+                MqttEvent::Message { topic, payload } => log2.lock().expect("log").push((
+                    Instant::now(),
+                    topic,
+                    String::from_utf8_lossy(&payload).into_owned(),
+                )),
+                MqttEvent::Disconnected(_) => {}
+            }
+        }
+    });
+    (c, log)
+}
+
+fn nmea(body: &str) -> String {
+    let cs = body.bytes().fold(0u8, |a, b| a ^ b);
+    format!("${body}*{cs:02X}\r\n")
+}
+
+/// The feeder's (course deg, speed kn), shared with the test.
+type Nav = Arc<Mutex<(f64, f64)>>;
+
+/// Sends heading and speed over UDP every 100 ms while `on`.
+fn feeder(port: u16) -> (Nav, Arc<Mutex<bool>>) {
+    let nav = Arc::new(Mutex::new((90.0, 3.0)));
+    let on = Arc::new(Mutex::new(true));
+    let (n, o) = (nav.clone(), on.clone());
+    std::thread::spawn(move || {
+        let s = UdpSocket::bind("127.0.0.1:0").expect("udp");
+        loop {
+            std::thread::sleep(Duration::from_millis(100));
+            if !*o.lock().expect("on") {
+                continue;
+            }
+            let (course, speed) = *n.lock().expect("nav");
+            let msg = nmea(&format!("HEHDT,{course:.1},T"))
+                + &nmea(&format!("VDVHW,,T,,M,{speed:.1},N,,K"));
+            let _ = s.send_to(msg.as_bytes(), ("127.0.0.1", port));
+        }
+    });
+    (nav, on)
+}
+
+fn last_status(log: &Log) -> Option<serde_json::Value> {
+    log.lock()
+        .expect("log")
+        .iter()
+        .rev()
+        .find(|m| m.1 == "paroll/status")
+        .and_then(|m| serde_json::from_str(&m.2).ok())
+}
+
+async fn wait_until(what: &str, timeout_s: f64, mut f: impl FnMut() -> bool) {
+    let t0 = Instant::now();
+    while !f() {
+        assert!(
+            t0.elapsed().as_secs_f64() < timeout_s,
+            "timed out after {timeout_s} s waiting for: {what}"
+        );
+        tokio::time::sleep(Duration::from_millis(50)).await;
+    }
+}
+
+/// The (time, state) of each message of alert `name`, consecutive repeats removed.
+fn states(log: &Log, name: &str) -> Vec<(Instant, String)> {
+    let topic = format!("paroll/alerts/{name}");
+    let mut out: Vec<(Instant, String)> = Vec::new();
+    for (t, tp, p) in log.lock().expect("log").iter() {
+        if *tp != topic {
+            continue;
+        }
+        let v: serde_json::Value = serde_json::from_str(p).expect("alert JSON");
+        let s = v["state"].as_str().expect("state").to_string();
+        if out.last().map(|l| &l.1) != Some(&s) {
+            out.push((*t, s));
+        }
+    }
+    out
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn daemon_end_to_end_through_mosquitto() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let port = free_port();
+    let mut broker = Broker::start(dir.path(), port);
+    let db = dir.path().join("test.prdb");
+    guidance_common::write_test_db(&db);
+    let nmea_port = free_port();
+
+    let (bridge, blog) = client(
+        port,
+        "bridge",
+        "bridge-secret",
+        &["paroll/status", "paroll/alerts/#", "paroll/online"],
+    );
+    let (radar, _) = client(port, "wave-radar", "radar-secret", &[]);
+    let (intruder, _) = client(port, "intruder", "intruder-secret", &[]);
+    radar
+        .publish(
+            "paroll/in/sea-state",
+            QoS::AtLeastOnce,
+            true,
+            br#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0, "source": "test radar"}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    radar
+        .publish(
+            "paroll/in/loading",
+            QoS::AtLeastOnce,
+            true,
+            br#"{"condition": "Test condition"}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+
+    let pwfile = dir.path().join("daemon.pw");
+    std::fs::write(&pwfile, "daemon-secret\n").expect("pw");
+    let cfg = DaemonConfig::from_toml(
+        &format!(
+            r#"
+[database]
+path = "{db}"
+watch_interval_s = 0.5
+[alerts]
+min_active_s = 1.0
+[inputs]
+startup_grace_s = 0.5
+[nmea.policy]
+stale_after_s = 1.5
+[[nmea.sources]]
+name = "bridge-lan"
+kind = "udp"
+bind = "127.0.0.1:{nmea_port}"
+[mqtt]
+port = {port}
+username = "paroll-daemon"
+password_file = "{pw}"
+[status]
+interval_s = 0.5
+"#,
+            db = db.display(),
+            pw = pwfile.display()
+        ),
+        Path::new("test.toml"),
+    )
+    .expect("config");
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let (_reload_tx, reload_rx) = mpsc::channel(1);
+    let d = tokio::spawn(daemon::run(
+        cfg,
+        Control {
+            shutdown: stop_rx,
+            reload: reload_rx,
+        },
+    ));
+    let (nav, nav_on) = feeder(nmea_port);
+    let set = |c: f64| nav.lock().expect("nav").0 = c;
+
+    // Allowed, far from the region: course 090°, β 90°.
+    wait_until("a guidance with verdict allowed", 10.0, || {
+        last_status(&blog).is_some_and(|s| s["guidance"]["cell"]["verdict"] == "allowed")
+    })
+    .await;
+    let s = last_status(&blog).expect("status");
+    assert_eq!(s["guidance"]["plot"]["condition"], "Test condition");
+    assert_eq!(s["inputs"]["heading"]["value"], 90.0);
+
+    // A client without rights can neither change the sea state nor acknowledge.
+    intruder
+        .publish(
+            "paroll/in/sea-state",
+            QoS::AtLeastOnce,
+            false,
+            br#"{"hs_m": 0.5, "tz_s": 8, "direction_true_deg": 0}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    // Refused inputs: NMEA garbage and absurd values, MQTT invalid and absurd payloads.
+    let noise = UdpSocket::bind("127.0.0.1:0").expect("udp");
+    let mut bad: Vec<Vec<u8>> = vec![
+        b"garbage\r\n".to_vec(),
+        b"$HEHDT,12\r\n".to_vec(),
+        b"$HEHDT,45.0,T*00\r\n".to_vec(),
+        nmea("HEHDT,400.0,T").into_bytes(),
+        nmea("VDVHW,,T,,M,-3.0,N,,K").into_bytes(),
+        nmea("HEHDT,NaN,T").into_bytes(),
+        vec![0xff, 0x00, 0x1b, 0x80, b'\n'],
+        vec![b'$'; 2000],
+    ];
+    bad.push((0..=255u8).cycle().take(700).collect());
+    for b in &bad {
+        noise.send_to(b, ("127.0.0.1", nmea_port)).expect("send");
+    }
+    let big = format!(
+        r#"{{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0, "source": "{}"}}"#,
+        "x".repeat(300_000)
+    );
+    for p in [
+        "{".to_string(),
+        r#"{"hs_m": -1, "tz_s": 8, "direction_true_deg": 0}"#.into(),
+        r#"{"hs_m": 6, "tz_s": 0, "direction_true_deg": 0}"#.into(),
+        r#"{"hs_m": NaN, "tz_s": 8, "direction_true_deg": 0}"#.into(),
+        big,
+    ] {
+        radar
+            .publish(
+                "paroll/in/sea-state",
+                QoS::AtLeastOnce,
+                false,
+                p.into_bytes(),
+            )
+            .await
+            .expect("publish");
+    }
+    wait_until("the refused inputs counted", 10.0, || {
+        last_status(&blog).is_some_and(|s| {
+            let n: u64 = s["counters"]["nmea"]["rejected"]
+                .as_object()
+                .map_or(0, |m| m.values().filter_map(|v| v.as_u64()).sum());
+            let m: u64 = s["counters"]["mqtt"].as_object().map_or(0, |m| {
+                m.iter()
+                    .filter(|(k, _)| k.starts_with("sea_state.") && *k != "sea_state.accepted")
+                    .filter_map(|(_, v)| v.as_u64())
+                    .sum()
+            });
+            n >= 8 && m >= 5
+        })
+    })
+    .await;
+    let s = last_status(&blog).expect("status");
+    assert_eq!(
+        s["inputs"]["sea_state"]["sea"]["hs_m"], 6.0,
+        "sea state unchanged: {s}"
+    );
+    assert_eq!(
+        s["guidance"]["situation"]["course_true_deg"], 90.0,
+        "heading unchanged"
+    );
+
+    // Into the region: course 090° → 025° (β 155°) at 10°/s, then ±0.6° about the boundary
+    // (course 037.5°, β 142.5°) for 3 s.
+    for c in (25..=90).rev() {
+        set(c as f64);
+        tokio::time::sleep(Duration::from_millis(40)).await;
+    }
+    tokio::time::sleep(Duration::from_millis(800)).await;
+    for i in 0..30 {
+        set(37.5 + 0.6 * (i as f64 * 0.9).sin());
+        tokio::time::sleep(Duration::from_millis(100)).await;
+    }
+    set(25.0);
+    wait_until("the warning", 10.0, || {
+        states(&blog, "parametric-roll-forbidden")
+            .last()
+            .is_some_and(|s| s.1 == "active_unacknowledged")
+    })
+    .await;
+    // The intruder's acknowledgement has no effect; the bridge's does.
+    intruder
+        .publish(
+            "paroll/in/ack",
+            QoS::AtLeastOnce,
+            false,
+            br#"{"alert": "parametric-roll-forbidden", "by": "intruder"}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    tokio::time::sleep(Duration::from_millis(700)).await;
+    assert_eq!(
+        states(&blog, "parametric-roll-forbidden")
+            .last()
+            .map(|s| s.1.clone()),
+        Some("active_unacknowledged".into())
+    );
+    bridge
+        .publish(
+            "paroll/in/ack",
+            QoS::AtLeastOnce,
+            false,
+            br#"{"alert": "parametric-roll-forbidden", "by": "test bridge"}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    wait_until("the acknowledgement", 10.0, || {
+        states(&blog, "parametric-roll-forbidden")
+            .last()
+            .is_some_and(|s| s.1 == "active_acknowledged")
+    })
+    .await;
+    // Out again, to 090°.
+    for c in 25..=90 {
+        set(c as f64);
+        tokio::time::sleep(Duration::from_millis(40)).await;
+    }
+    wait_until("the warning cleared", 10.0, || {
+        states(&blog, "parametric-roll-forbidden")
+            .last()
+            .is_some_and(|s| s.1 == "cleared")
+    })
+    .await;
+    let warn = states(&blog, "parametric-roll-forbidden");
+    let names: Vec<&str> = warn.iter().map(|s| s.1.as_str()).collect();
+    assert_eq!(
+        names,
+        ["active_unacknowledged", "active_acknowledged", "cleared"],
+        "no chatter on the boundary"
+    );
+    let near = states(&blog, "parametric-roll-near");
+    assert_eq!(
+        near.first().map(|n| n.1.as_str()),
+        Some("active_unacknowledged")
+    );
+    assert!(
+        near[0].0 < warn[0].0,
+        "the caution comes before the warning"
+    );
+    wait_until("the caution cleared", 10.0, || {
+        states(&blog, "parametric-roll-near")
+            .last()
+            .is_some_and(|s| s.1 == "cleared")
+    })
+    .await;
+
+    // A forecast whose plan turns into head seas in 2 h: the caution names that time.
+    let at = paroll::utc::format_rfc3339(paroll::utc::now_unix_s() + 7200.0);
+    let fc = format!(
+        r#"{{"source": "test routeing", "points": [{{"valid_time": "{at}", "hs_m": 6.0, "tz_s": 8.0, "direction_true_deg": 0.0, "course_true_deg": 0.0}}]}}"#
+    );
+    radar
+        .publish(
+            "paroll/in/forecast",
+            QoS::AtLeastOnce,
+            false,
+            fc.into_bytes(),
+        )
+        .await
+        .expect("publish");
+    wait_until("the forecast caution", 10.0, || {
+        blog.lock().expect("log").iter().any(|m| {
+            m.1 == "paroll/alerts/parametric-roll-forecast"
+                && m.2.contains(&at)
+                && m.2.contains("active_unacknowledged")
+        })
+    })
+    .await;
+
+    // The heading stops: the stale-heading system caution.
+    *nav_on.lock().expect("on") = false;
+    wait_until("the stale-heading caution", 10.0, || {
+        states(&blog, "input-heading")
+            .last()
+            .is_some_and(|s| s.1 == "active_unacknowledged")
+    })
+    .await;
+
+    // The broker restarts (no persistence: every retained message lost): the daemon and the
+    // bridge reconnect, and the state is published again.
+    broker.kill();
+    tokio::time::sleep(Duration::from_millis(500)).await;
+    let restarted = Instant::now();
+    broker.spawn();
+    wait_until("the state re-published after the restart", 30.0, || {
+        let log = blog.lock().expect("log");
+        let status = log
+            .iter()
+            .any(|m| m.0 > restarted && m.1 == "paroll/status");
+        let alert = log.iter().any(|m| {
+            m.0 > restarted
+                && m.1 == "paroll/alerts/input-heading"
+                && m.2.contains("active_unacknowledged")
+        });
+        status && alert
+    })
+    .await;
+
+    // Clean shutdown: the final state and online = false.
+    let before = Instant::now();
+    stop_tx.send(true).expect("stop");
+    let r = tokio::time::timeout(Duration::from_secs(10), d)
+        .await
+        .expect("daemon stops within 10 s");
+    r.expect("task").expect("daemon ran");
+    wait_until("online false", 5.0, || {
+        blog.lock()
+            .expect("log")
+            .iter()
+            .any(|m| m.0 > before && m.1 == "paroll/online" && m.2 == "false")
+    })
+    .await;
+}
