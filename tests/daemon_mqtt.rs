@@ -23,6 +23,17 @@ use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 use tokio::sync::{mpsc, watch};
 
+/// A mosquitto program by name, also where Debian puts it when /usr/sbin is not on the PATH.
+fn program(name: &str) -> PathBuf {
+    for dir in ["/usr/sbin", "/usr/bin", "/usr/local/sbin"] {
+        let p = Path::new(dir).join(name);
+        if p.exists() {
+            return p;
+        }
+    }
+    PathBuf::from(name)
+}
+
 fn free_port() -> u16 {
     TcpListener::bind("127.0.0.1:0")
         .and_then(|l| l.local_addr())
@@ -49,7 +60,7 @@ impl Broker {
         .iter()
         .enumerate()
         {
-            let mut c = Command::new("mosquitto_passwd");
+            let mut c = Command::new(program("mosquitto_passwd"));
             c.arg("-b");
             if i == 0 {
                 c.arg("-c");
@@ -83,7 +94,7 @@ impl Broker {
     }
 
     fn spawn(&mut self) {
-        let child = Command::new("mosquitto")
+        let child = Command::new(program("mosquitto"))
             .arg("-c")
             .arg(&self.conf)
             .stdout(Stdio::null())

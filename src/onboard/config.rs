@@ -84,7 +84,9 @@ impl GuidanceConfig {
             notation: 0,
             conservative: self.conservative,
             speed_resolution_kn: self.speed_resolution_kn.unwrap_or(d.speed_resolution_kn),
-            course_resolution_deg: self.course_resolution_deg.unwrap_or(d.course_resolution_deg),
+            course_resolution_deg: self
+                .course_resolution_deg
+                .unwrap_or(d.course_resolution_deg),
             clearance_speed_kn: self.clearance_speed_kn.unwrap_or(d.clearance_speed_kn),
             clearance_course_deg: self.clearance_course_deg.unwrap_or(d.clearance_course_deg),
         }
@@ -406,12 +408,28 @@ impl DaemonConfig {
         }
         let a = &self.alerts;
         for (k, v, hi) in [
-            ("alerts.caution_speed_margin_kn", a.caution_speed_margin_kn, 20.0),
-            ("alerts.caution_course_margin_deg", a.caution_course_margin_deg, 90.0),
+            (
+                "alerts.caution_speed_margin_kn",
+                a.caution_speed_margin_kn,
+                20.0,
+            ),
+            (
+                "alerts.caution_course_margin_deg",
+                a.caution_course_margin_deg,
+                90.0,
+            ),
             ("alerts.hysteresis_speed_kn", a.hysteresis_speed_kn, 10.0),
-            ("alerts.hysteresis_course_deg", a.hysteresis_course_deg, 45.0),
+            (
+                "alerts.hysteresis_course_deg",
+                a.hysteresis_course_deg,
+                45.0,
+            ),
             ("alerts.min_active_s", a.min_active_s, 3600.0),
-            ("alerts.forecast_horizon_s", a.forecast_horizon_s, 10.0 * 86_400.0),
+            (
+                "alerts.forecast_horizon_s",
+                a.forecast_horizon_s,
+                10.0 * 86_400.0,
+            ),
         ] {
             if !finite_in(v, 0.0, hi) {
                 return Err(format!("{k} = {v} must be in [0, {hi}]"));
@@ -435,7 +453,10 @@ impl DaemonConfig {
                 .check("inputs.initial_gm_m", gm)
                 .map_err(|e| e.to_string())?;
         }
-        self.nmea.policy.validate().map_err(|e| format!("nmea.policy: {e}"))?;
+        self.nmea
+            .policy
+            .validate()
+            .map_err(|e| format!("nmea.policy: {e}"))?;
         let mut names: Vec<&str> = Vec::new();
         for s in &self.nmea.sources {
             if names.contains(&s.name.as_str()) {
@@ -484,5 +505,41 @@ impl DaemonConfig {
         let o = self.guidance.options();
         crate::guidance::check_options(&o).map_err(|e| e.to_string())?;
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_bundled_configuration_reads_and_its_paths_exist() {
+        let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("config/daemon.toml");
+        let c = DaemonConfig::from_file(&p).expect("config/daemon.toml");
+        assert!(c.database.path.exists(), "{}", c.database.path.display());
+        assert!(c.database.ship.as_ref().is_some_and(|s| s.exists()));
+        assert_eq!(c.nmea.sources.len(), 1);
+        assert_eq!(
+            c.alerts,
+            AlertConfig::default(),
+            "the file states the defaults"
+        );
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_are_refused() {
+        let p = Path::new("t.toml");
+        let ok = "[database]\npath = \"x.prdb\"\n";
+        assert!(DaemonConfig::from_toml(ok, p).is_ok());
+        for bad in [
+            "[database]\npath = \"x\"\ntypo = 1\n",
+            "[database]\npath = \"x\"\n[alerts]\nmin_active_s = -1\n",
+            "[database]\npath = \"x\"\n[mqtt]\nprefix = \"a/#\"\n",
+            "[database]\npath = \"x\"\n[mqtt]\npassword = \"p\"\n",
+            "[database]\npath = \"x\"\n[status]\ninterval_s = 0\n",
+            "[database]\npath = \"x\"\n[inputs]\ninitial_gm_m = -2\n",
+        ] {
+            assert!(DaemonConfig::from_toml(bad, p).is_err(), "{bad}");
+        }
     }
 }
