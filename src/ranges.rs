@@ -538,4 +538,3 @@ mod tests {
         assert!(check_count("--duration-s / --dt-s", "time steps", count_of(1e30), 10).is_err());
     }
 }
-

@@ -36,7 +36,11 @@ pub struct DaemonArgs {
 /// Stops on SIGTERM or SIGINT; reloads on SIGHUP.
 fn signals(
     rt: &tokio::runtime::Runtime,
-) -> anyhow::Result<(watch::Receiver<bool>, mpsc::Receiver<()>, watch::Sender<bool>)> {
+) -> anyhow::Result<(
+    watch::Receiver<bool>,
+    mpsc::Receiver<()>,
+    watch::Sender<bool>,
+)> {
     use tokio::signal::unix::{SignalKind, signal};
     let (stop_tx, stop_rx) = watch::channel(false);
     let (reload_tx, reload_rx) = mpsc::channel(4);

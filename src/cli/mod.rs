@@ -13,9 +13,9 @@
 pub mod bench;
 pub mod build_db;
 pub mod check;
-pub mod damping;
 #[cfg(feature = "onboard")]
 pub mod daemon;
+pub mod damping;
 pub mod db;
 pub mod decay_fit;
 #[cfg(feature = "onboard")]

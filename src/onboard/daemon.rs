@@ -330,7 +330,10 @@ impl State {
         let speed = self.nav.speed(now);
         let stale_s = self.cfg.nmea.policy.stale_after_s;
         let heading_r: Result<(), String> = heading.map(|_| ()).ok_or_else(|| {
-            format!("no heading for {stale_s:.0} s (sources {:?})", self.cfg.nmea.policy.heading_sources)
+            format!(
+                "no heading for {stale_s:.0} s (sources {:?})",
+                self.cfg.nmea.policy.heading_sources
+            )
         });
         let speed_r: Result<(), String> = speed
             .map(|_| ())
@@ -377,7 +380,8 @@ impl State {
         }
         self.guidance_unavailable = unavailable;
         // During the start-up grace a missing input raises no caution yet.
-        let grace = now.duration_since(self.started).as_secs_f64() < self.cfg.inputs.startup_grace_s;
+        let grace =
+            now.duration_since(self.started).as_secs_f64() < self.cfg.inputs.startup_grace_s;
         let g = |r: &Result<(), String>| -> Result<(), String> {
             if grace { Ok(()) } else { r.clone() }
         };
@@ -417,7 +421,10 @@ impl State {
         let now = Instant::now();
         let (name, result): (&str, Result<(), messages::MessageError>) = if topic == t.sea_state {
             let r = messages::parse::<SeaStateMessage>(payload).and_then(|m| m.check());
-            ("sea_state", r.and_then(|s| self.accept_sea_state(s, now, now_unix)))
+            (
+                "sea_state",
+                r.and_then(|s| self.accept_sea_state(s, now, now_unix)),
+            )
         } else if topic == t.loading {
             let conds = self.db.as_ref().map_or(&[][..], |d| &d.conditions[..]);
             let r = messages::parse::<LoadingMessage>(payload).and_then(|m| m.check(conds));
@@ -641,7 +648,8 @@ impl Out {
         }
         if let Some((sock, cfg)) = &self.udp {
             let fields = fields_of(a);
-            let talker = nmea::Talker::new(&cfg.talker).unwrap_or(nmea::Talker::new("II").expect("II"));
+            let talker =
+                nmea::Talker::new(&cfg.talker).unwrap_or(nmea::Talker::new("II").expect("II"));
             let mut lines = super::alert_sentences::alf(talker, *seq, &fields).unwrap_or_default();
             if cfg.alr
                 && let Ok(l) = super::alert_sentences::alr(talker, &fields)
@@ -659,7 +667,8 @@ impl Out {
     fn alc(&mut self, alerts: &[Alert], seq: &mut u8) {
         if let Some((sock, cfg)) = &self.udp {
             let fields: Vec<_> = alerts.iter().map(fields_of).collect();
-            let talker = nmea::Talker::new(&cfg.talker).unwrap_or(nmea::Talker::new("II").expect("II"));
+            let talker =
+                nmea::Talker::new(&cfg.talker).unwrap_or(nmea::Talker::new("II").expect("II"));
             let lines = super::alert_sentences::alc(talker, *seq, &fields).unwrap_or_default();
             *seq = (*seq + 1) % 10;
             let _ = sock.try_send_to(lines.concat().as_bytes(), cfg.target);
@@ -673,11 +682,18 @@ impl Out {
 pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonError> {
     cfg.check().map_err(DaemonError::Config)?;
     let topics = Topics::new(&cfg.mqtt.prefix);
-    let (client, eventloop) =
-        mqtt::connect(&cfg.mqtt, &cfg.mqtt.client_id, Some((&topics.online, "false")))?;
+    let (client, eventloop) = mqtt::connect(
+        &cfg.mqtt,
+        &cfg.mqtt.client_id,
+        Some((&topics.online, "false")),
+    )?;
     let udp = match &cfg.nmea_alerts {
         Some(a) => {
-            let bind = if a.target.is_ipv4() { "0.0.0.0:0" } else { "[::]:0" };
+            let bind = if a.target.is_ipv4() {
+                "0.0.0.0:0"
+            } else {
+                "[::]:0"
+            };
             let s = tokio::net::UdpSocket::bind(bind)
                 .await
                 .map_err(DaemonError::AlertSocket)?;
@@ -716,8 +732,7 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
                     for (name, src) in specs {
                         let (tx, stop) = (tx.clone(), stop.clone());
                         tasks.push(tokio::task::spawn_local(async move {
-                            if let Err(e) = sources::run_source(src, name.clone(), tx, stop).await
-                            {
+                            if let Err(e) = sources::run_source(src, name.clone(), tx, stop).await {
                                 tracing::error!(source = %name, error = %e, "NMEA source stopped");
                             }
                         }));
@@ -735,7 +750,9 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
     let watch_every = Duration::from_secs_f64(cfg.database.watch_interval_s);
     let status_every = Duration::from_secs_f64(cfg.status.interval_s);
     let alc_every = Duration::from_secs_f64(
-        cfg.nmea_alerts.as_ref().map_or(3600.0, |a| a.alc_interval_s),
+        cfg.nmea_alerts
+            .as_ref()
+            .map_or(3600.0, |a| a.alc_interval_s),
     );
     let mut st = State::new(cfg);
     let mut out = Out {
@@ -844,14 +861,20 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
     let online = st.topics.online.clone();
     out.publish(&online, true, b"false".to_vec());
     let _ = out.client.try_disconnect();
-    if tokio::time::timeout(Duration::from_secs(3), mqtt_task).await.is_err() {
+    if tokio::time::timeout(Duration::from_secs(3), mqtt_task)
+        .await
+        .is_err()
+    {
         tracing::warn!("MQTT connection did not close within 3 s");
     }
     drop(nmea_rx);
     if let Some(t) = nmea_thread {
         // The sources return on the stop signal; the thread is not waited for longer than 2 s.
         let waited = tokio::task::spawn_blocking(move || t.join());
-        if tokio::time::timeout(Duration::from_secs(2), waited).await.is_err() {
+        if tokio::time::timeout(Duration::from_secs(2), waited)
+            .await
+            .is_err()
+        {
             tracing::warn!("NMEA input did not stop within 2 s");
         }
     }

@@ -160,7 +160,11 @@ pub async fn drive(mut eventloop: EventLoop, tx: mpsc::Sender<MqttEvent>) {
             Ok(_) => {}
             Err(e) => {
                 tracing::warn!(error = %e, retry_in_s = backoff.as_secs_f64(), "MQTT connection lost");
-                if tx.send(MqttEvent::Disconnected(e.to_string())).await.is_err() {
+                if tx
+                    .send(MqttEvent::Disconnected(e.to_string()))
+                    .await
+                    .is_err()
+                {
                     return;
                 }
                 tokio::time::sleep(backoff).await;
