@@ -2,3 +2,7 @@
 //! NMEA 0183, the sea state, loading and forecasts from MQTT, the guidance and the alerts out to
 //! the bridge. Behind the cargo feature `onboard` (on by default): the assessment, the database
 //! and the guidance of [`crate::guidance`] work without tokio, MQTT or NMEA.
+
+pub mod alert_sentences;
+pub mod nmea;
+pub mod sources;
