@@ -107,7 +107,9 @@ impl AlertState {
     fn alr_acknowledged(self) -> char {
         match self {
             Self::ActiveAcknowledged | Self::ActiveResponsibilityTransferred | Self::Normal => 'A',
-            Self::ActiveUnacknowledged | Self::ActiveSilenced | Self::RectifiedUnacknowledged => 'V',
+            Self::ActiveUnacknowledged | Self::ActiveSilenced | Self::RectifiedUnacknowledged => {
+                'V'
+            }
         }
     }
 }
@@ -152,7 +154,12 @@ pub struct AlertSentenceError {
     pub valid: &'static str,
 }
 
-fn bound(field: &'static str, value: u64, max: u64, valid: &'static str) -> Result<(), AlertSentenceError> {
+fn bound(
+    field: &'static str,
+    value: u64,
+    max: u64,
+    valid: &'static str,
+) -> Result<(), AlertSentenceError> {
     if value <= max {
         Ok(())
     } else {
@@ -166,7 +173,12 @@ fn bound(field: &'static str, value: u64, max: u64, valid: &'static str) -> Resu
 
 impl AlertSentenceFields {
     fn validate(&self) -> Result<(), AlertSentenceError> {
-        bound("alert identifier", u64::from(self.identifier), 9_999_999, "[0, 9999999]")?;
+        bound(
+            "alert identifier",
+            u64::from(self.identifier),
+            9_999_999,
+            "[0, 9999999]",
+        )?;
         if let Some(i) = self.instance
             && !(1..=999_999).contains(&i)
         {
@@ -183,10 +195,17 @@ impl AlertSentenceFields {
                 valid: "[1, 99]",
             });
         }
-        bound("escalation counter", u64::from(self.escalation), 9, "[0, 9]")?;
+        bound(
+            "escalation counter",
+            u64::from(self.escalation),
+            9,
+            "[0, 9]",
+        )?;
         if let Some(m) = &self.manufacturer
             && (!(1..=3).contains(&m.len())
-                || !m.bytes().all(|b| b.is_ascii_uppercase() || b.is_ascii_digit()))
+                || !m
+                    .bytes()
+                    .all(|b| b.is_ascii_uppercase() || b.is_ascii_digit()))
         {
             return Err(AlertSentenceError {
                 field: "manufacturer mnemonic",
@@ -204,7 +223,13 @@ fn time_field(t: Option<UtcTime>) -> String {
         None => String::new(),
         Some(t) => {
             let cs = (t.second * 100.0).round().clamp(0.0, 5999.0) as u32;
-            format!("{:02}{:02}{:02}.{:02}", t.hour.min(23), t.minute.min(59), cs / 100, cs % 100)
+            format!(
+                "{:02}{:02}{:02}.{:02}",
+                t.hour.min(23),
+                t.minute.min(59),
+                cs / 100,
+                cs % 100
+            )
         }
     }
 }
@@ -260,11 +285,20 @@ fn sentence(talker: Talker, formatter: &str, fields: &str) -> String {
 /// The fields `fixed` then a text field cut to fit the sentence.
 fn with_text(talker: Talker, formatter: &str, fixed: &str, text: &str) -> String {
     let room = MAX_FRAMED_LEN.saturating_sub(FRAME_OVERHEAD + fixed.len() + 1);
-    sentence(talker, formatter, &format!("{fixed},{}", escaped_within(text, room)))
+    sentence(
+        talker,
+        formatter,
+        &format!("{fixed},{}", escaped_within(text, room)),
+    )
 }
 
 fn sequence_check(sequence: u8) -> Result<(), AlertSentenceError> {
-    bound("sequential message identifier", u64::from(sequence), 9, "[0, 9]")
+    bound(
+        "sequential message identifier",
+        u64::from(sequence),
+        9,
+        "[0, 9]",
+    )
 }
 
 /// The ALF sentences of one alert state change: one, or two when there is a description (the
@@ -337,7 +371,12 @@ pub fn alc(
         }
         used += need;
     }
-    bound("ALC sentences", groups.len() as u64, 99, "[1, 99] (too many active alerts)")?;
+    bound(
+        "ALC sentences",
+        groups.len() as u64,
+        99,
+        "[1, 99] (too many active alerts)",
+    )?;
     let total = groups.len();
     Ok(groups
         .iter()
@@ -357,7 +396,12 @@ pub fn alc(
 /// 0–999), condition (A active, V not), acknowledged (A) or not (V), text.
 pub fn alr(talker: Talker, alert: &AlertSentenceFields) -> Result<String, AlertSentenceError> {
     alert.validate()?;
-    bound("ALR alarm number", u64::from(alert.identifier), 999, "[0, 999]")?;
+    bound(
+        "ALR alarm number",
+        u64::from(alert.identifier),
+        999,
+        "[0, 999]",
+    )?;
     let fixed = format!(
         "{},{:03},{},{}",
         time_field(alert.time),

@@ -267,7 +267,9 @@ pub struct NavReading {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Reject {
     /// Longer than the 82 characters of NMEA 0183 (checked first, on the length alone).
-    #[error("line of {len} bytes is longer than the {MAX_SENTENCE_LEN} characters of an NMEA 0183 sentence")]
+    #[error(
+        "line of {len} bytes is longer than the {MAX_SENTENCE_LEN} characters of an NMEA 0183 sentence"
+    )]
     TooLong {
         /// Length received, bytes (terminator included).
         len: usize,
@@ -554,7 +556,11 @@ pub fn parse_line_with(line: &[u8], options: &ParseOptions) -> Result<NavReading
                 ..sentence
             })
             .map_err(|_| Reject::Malformed { what: "HDT fields" })?;
-            reading.heading = heading(data.heading.map(f64::from), "HDT heading", HeadingSource::Hdt)?;
+            reading.heading = heading(
+                data.heading.map(f64::from),
+                "HDT heading",
+                HeadingSource::Hdt,
+            )?;
         }
         SentenceKind::Ths => {
             field_count(fields, &[2], "THS field count (not 2)")?;
@@ -579,8 +585,12 @@ pub fn parse_line_with(line: &[u8], options: &ParseOptions) -> Result<NavReading
             if let Some(s) = sensor {
                 check(s, "HDG sensor heading", ANGLE_DEG)?;
                 let variation = match variation.or(options.variation_deg) {
-                    Some(v) => check(v.abs(), "configured magnetic variation", MAGNETIC_CORRECTION_DEG)
-                        .map(|_| v)?,
+                    Some(v) => check(
+                        v.abs(),
+                        "configured magnetic variation",
+                        MAGNETIC_CORRECTION_DEG,
+                    )
+                    .map(|_| v)?,
                     None => return Err(Reject::NoVariation),
                 };
                 // Magnetic = sensor + deviation; true = magnetic + variation (east positive).
@@ -597,7 +607,12 @@ pub fn parse_line_with(line: &[u8], options: &ParseOptions) -> Result<NavReading
             if let Some(mode) = fields.get(8) {
                 mode_indicator(kind, mode)?;
             }
-            for (i, what) in [(0, "VTG course"), (2, "VTG magnetic course"), (4, "VTG speed"), (6, "VTG speed km/h")] {
+            for (i, what) in [
+                (0, "VTG course"),
+                (2, "VTG magnetic course"),
+                (4, "VTG speed"),
+                (6, "VTG speed km/h"),
+            ] {
                 number_syntax(fields[i], what)?;
             }
             let data = ::nmea::sentences::parse_vtg(::nmea::NmeaSentence {
@@ -632,15 +647,23 @@ pub fn parse_line_with(line: &[u8], options: &ParseOptions) -> Result<NavReading
                 ..sentence
             })
             .map_err(|_| Reject::Malformed { what: "RMC fields" })?;
-            reading.speed_over_ground_kn =
-                check_opt(data.speed_over_ground.map(f64::from), "RMC speed", speed_range)?;
+            reading.speed_over_ground_kn = check_opt(
+                data.speed_over_ground.map(f64::from),
+                "RMC speed",
+                speed_range,
+            )?;
             reading.course_over_ground_deg = angle(data.true_course.map(f64::from), "RMC course")?;
             reading.utc_time = utc_time(fields[0])?;
             reading.utc_date = utc_date(fields[8])?;
         }
         SentenceKind::Vhw => {
             field_count(fields, &[8], "VHW field count (not 8)")?;
-            for (i, what) in [(0, "VHW heading"), (2, "VHW magnetic heading"), (4, "VHW speed"), (6, "VHW speed km/h")] {
+            for (i, what) in [
+                (0, "VHW heading"),
+                (2, "VHW magnetic heading"),
+                (4, "VHW speed"),
+                (6, "VHW speed km/h"),
+            ] {
                 number_syntax(fields[i], what)?;
             }
             let data = ::nmea::sentences::parse_vhw(::nmea::NmeaSentence {
@@ -718,14 +741,21 @@ fn number(field: &str, what: &'static str) -> Result<Option<f64>, Reject> {
     if field.is_empty() {
         return Ok(None);
     }
-    field.parse::<f64>().map(Some).map_err(|_| Reject::Malformed { what })
+    field
+        .parse::<f64>()
+        .map(Some)
+        .map_err(|_| Reject::Malformed { what })
 }
 
 fn check(value: f64, field: &'static str, range: Range) -> Result<f64, Reject> {
     if range.contains(value) {
         Ok(value)
     } else {
-        Err(Reject::OutOfRange { field, value, range })
+        Err(Reject::OutOfRange {
+            field,
+            value,
+            range,
+        })
     }
 }
 
@@ -735,7 +765,11 @@ fn check_opt(value: Option<f64>, field: &'static str, range: Range) -> Result<Op
 
 /// A heading or course in [0, 360), 360 exactly read as 0.
 fn angle(value: Option<f64>, field: &'static str) -> Result<Option<f64>, Reject> {
-    check_opt(value.map(|v| if v == 360.0 { 0.0 } else { v }), field, ANGLE_DEG)
+    check_opt(
+        value.map(|v| if v == 360.0 { 0.0 } else { v }),
+        field,
+        ANGLE_DEG,
+    )
 }
 
 fn heading(
@@ -772,9 +806,9 @@ fn utc_time(field: &str) -> Result<Option<UtcTime>, Reject> {
     if field.is_empty() {
         return Ok(None);
     }
-    parse_utc_time(field)
-        .map(Some)
-        .ok_or(Reject::Malformed { what: "UTC time (not hhmmss.ss)" })
+    parse_utc_time(field).map(Some).ok_or(Reject::Malformed {
+        what: "UTC time (not hhmmss.ss)",
+    })
 }
 
 fn parse_utc_time(field: &str) -> Option<UtcTime> {
@@ -788,7 +822,9 @@ fn parse_utc_time(field: &str) -> Option<UtcTime> {
     let int_ok = sec.as_bytes()[..2].iter().all(u8::is_ascii_digit);
     let frac_ok = match sec.get(2..) {
         Some("") => true,
-        Some(f) => f.strip_prefix('.').is_some_and(|d| d.bytes().all(|c| c.is_ascii_digit())),
+        Some(f) => f
+            .strip_prefix('.')
+            .is_some_and(|d| d.bytes().all(|c| c.is_ascii_digit())),
         None => false,
     };
     if !(int_ok && frac_ok) {
@@ -807,13 +843,18 @@ fn utc_date(field: &str) -> Result<Option<UtcDate>, Reject> {
     if field.is_empty() {
         return Ok(None);
     }
-    let bad = Reject::Malformed { what: "UTC date (not ddmmyy)" };
+    let bad = Reject::Malformed {
+        what: "UTC date (not ddmmyy)",
+    };
     let b = field.as_bytes();
     if b.len() != 6 {
         return Err(bad);
     }
-    let (Some(day), Some(month), Some(yy)) = (two_digits(&b[0..2]), two_digits(&b[2..4]), two_digits(&b[4..6]))
-    else {
+    let (Some(day), Some(month), Some(yy)) = (
+        two_digits(&b[0..2]),
+        two_digits(&b[2..4]),
+        two_digits(&b[4..6]),
+    ) else {
         return Err(bad);
     };
     if !(1..=12).contains(&month) || !(1..=31).contains(&day) {
@@ -1028,7 +1069,13 @@ impl NavState {
     pub fn update(&mut self, reading: &NavReading, now: Instant) {
         let t = reading.talker;
         let allowed = |filter: Option<Talker>| filter.is_none_or(|f| f == t);
-        let slot = |value| Some(Slot { value, talker: t, at: now });
+        let slot = |value| {
+            Some(Slot {
+                value,
+                talker: t,
+                at: now,
+            })
+        };
         let filter = self.policy.talker;
         if let Some(h) = reading.heading
             && allowed(filter.heading)
@@ -1039,12 +1086,16 @@ impl NavState {
             if let Some(v) = reading.speed_through_water_kn {
                 self.through_water = slot(v);
             }
-            if let (Some(v), Some(i)) = (reading.speed_over_ground_kn, ground_index(reading.sentence)) {
+            if let (Some(v), Some(i)) =
+                (reading.speed_over_ground_kn, ground_index(reading.sentence))
+            {
                 self.over_ground[i] = slot(v);
             }
         }
-        if let (Some(v), Some(i)) = (reading.course_over_ground_deg, ground_index(reading.sentence))
-            && allowed(filter.course)
+        if let (Some(v), Some(i)) = (
+            reading.course_over_ground_deg,
+            ground_index(reading.sentence),
+        ) && allowed(filter.course)
         {
             self.course[i] = slot(v);
         }
@@ -1084,11 +1135,18 @@ impl NavState {
     pub fn speed(&self, now: Instant) -> Option<Fix> {
         let water = || self.fresh(&self.through_water, "VHW", now);
         let ground = || self.newest(&self.over_ground, now);
-        let (first, second): (&dyn Fn() -> Option<Fix>, &dyn Fn() -> Option<Fix>) = match self.policy.speed {
-            SpeedReference::ThroughWater => (&water, &ground),
-            SpeedReference::OverGround => (&ground, &water),
-        };
-        first().or_else(|| if self.policy.speed_fallback { second() } else { None })
+        let (first, second): (&dyn Fn() -> Option<Fix>, &dyn Fn() -> Option<Fix>) =
+            match self.policy.speed {
+                SpeedReference::ThroughWater => (&water, &ground),
+                SpeedReference::OverGround => (&ground, &water),
+            };
+        first().or_else(|| {
+            if self.policy.speed_fallback {
+                second()
+            } else {
+                None
+            }
+        })
     }
 
     /// The course over ground, the newest fresh of VTG and RMC.
@@ -1121,7 +1179,10 @@ mod tests {
         assert!(parse_line(b"$HEHDT,274.07,T*19\r\n").is_ok());
         assert_eq!(
             parse_line(b"$HEHDT,274.07,T*03"),
-            Err(Reject::BadChecksum { found: 0x03, computed: 0x19 })
+            Err(Reject::BadChecksum {
+                found: 0x03,
+                computed: 0x19
+            })
         );
     }
 
@@ -1133,9 +1194,15 @@ mod tests {
         let body = format!("GPVTG,{}", "0".repeat(80 - 4 - 6));
         let line = with_checksum(&body);
         assert_eq!(line.len(), MAX_SENTENCE_LEN);
-        assert_ne!(parse_line(line.as_bytes()).map_err(|e| e.kind()), Err("too_long"));
+        assert_ne!(
+            parse_line(line.as_bytes()).map_err(|e| e.kind()),
+            Err("too_long")
+        );
         let line = with_checksum(&format!("{body}0"));
-        assert_eq!(parse_line(line.as_bytes()).map_err(|e| e.kind()), Err("too_long"));
+        assert_eq!(
+            parse_line(line.as_bytes()).map_err(|e| e.kind()),
+            Err("too_long")
+        );
     }
 
     #[test]
@@ -1146,11 +1213,17 @@ mod tests {
         assert!((h.heading_deg - (101.1 - 2.0 + 7.1)).abs() < 1e-9);
         // Across north: 355 + 10 E = 5.
         let line = with_checksum("HCHDG,355.0,,,10.0,E");
-        let h = parse_line(line.as_bytes()).expect("HDG").heading.expect("heading");
+        let h = parse_line(line.as_bytes())
+            .expect("HDG")
+            .heading
+            .expect("heading");
         assert!((h.heading_deg - 5.0).abs() < 1e-9);
         // Across north the other way: 3 - 5 W = 358.
         let line = with_checksum("HCHDG,3.0,,,5.0,W");
-        let h = parse_line(line.as_bytes()).expect("HDG").heading.expect("heading");
+        let h = parse_line(line.as_bytes())
+            .expect("HDG")
+            .heading
+            .expect("heading");
         assert!((h.heading_deg - 358.0).abs() < 1e-9);
     }
 
@@ -1173,8 +1246,22 @@ mod tests {
         assert!(parse_utc_time("22544").is_none());
         assert!(parse_utc_time("2254x6").is_none());
         assert!(parse_utc_time("225460").is_none());
-        assert_eq!(utc_date("191194"), Ok(Some(UtcDate { year: 1994, month: 11, day: 19 })));
-        assert_eq!(utc_date("011125"), Ok(Some(UtcDate { year: 2025, month: 11, day: 1 })));
+        assert_eq!(
+            utc_date("191194"),
+            Ok(Some(UtcDate {
+                year: 1994,
+                month: 11,
+                day: 19
+            }))
+        );
+        assert_eq!(
+            utc_date("011125"),
+            Ok(Some(UtcDate {
+                year: 2025,
+                month: 11,
+                day: 1
+            }))
+        );
         assert!(utc_date("321125").is_err());
     }
 
@@ -1192,7 +1279,10 @@ mod tests {
         assert!((f.age_s - 1.0).abs() < 1e-9);
         // HDT stale after 5 s: HDG (fed again) takes over.
         s.update(&hdg, t0 + Duration::from_secs(5));
-        assert_eq!(s.heading(t0 + Duration::from_secs(7)).map(|f| f.source), Some("HDG"));
+        assert_eq!(
+            s.heading(t0 + Duration::from_secs(7)).map(|f| f.source),
+            Some("HDG")
+        );
         assert_eq!(s.heading(t0 + Duration::from_secs(11)), None);
     }
 

@@ -159,7 +159,9 @@ impl NmeaSource {
                 if (1..=1024).contains(max_clients) {
                     Ok(())
                 } else {
-                    Err(format!("max_clients must be in [1, 1024] (got {max_clients})"))
+                    Err(format!(
+                        "max_clients must be in [1, 1024] (got {max_clients})"
+                    ))
                 }
             }
             Self::Serial { baud, .. } => termios_speed(*baud).map(|_| ()).ok_or_else(|| {
@@ -176,7 +178,9 @@ impl NmeaSource {
                 if !(speed_up.is_finite() && *speed_up > 0.0 && *speed_up <= 1e6) {
                     Err(format!("speed_up must be in (0, 1e6] (got {speed_up})"))
                 } else if !(interval_s.is_finite() && *interval_s > 0.0 && *interval_s <= 3600.0) {
-                    Err(format!("interval_s must be in (0, 3600] s (got {interval_s})"))
+                    Err(format!(
+                        "interval_s must be in (0, 3600] s (got {interval_s})"
+                    ))
                 } else {
                     Ok(())
                 }
@@ -370,15 +374,21 @@ pub async fn run_source(
             speed_up,
             interval_s,
             loop_replay,
-        } => {
-            run_file(&path, speed_up, interval_s, loop_replay, &source, &tx, &mut shutdown)
-                .await
-                .map_err(|e| SourceError::File {
-                    name: name.clone(),
-                    path: path.clone(),
-                    source: e,
-                })
-        }
+        } => run_file(
+            &path,
+            speed_up,
+            interval_s,
+            loop_replay,
+            &source,
+            &tx,
+            &mut shutdown,
+        )
+        .await
+        .map_err(|e| SourceError::File {
+            name: name.clone(),
+            path: path.clone(),
+            source: e,
+        }),
     };
     tracing::info!(source = %name, "NMEA source stopped");
     result
@@ -429,7 +439,10 @@ fn bind_udp_reuse(bind: std::net::SocketAddrV4) -> io::Result<std::net::UdpSocke
     }
 }
 
-async fn open_udp(bind: SocketAddr, multicast: Option<Multicast>) -> io::Result<tokio::net::UdpSocket> {
+async fn open_udp(
+    bind: SocketAddr,
+    multicast: Option<Multicast>,
+) -> io::Result<tokio::net::UdpSocket> {
     match (bind, multicast) {
         (SocketAddr::V4(v4), Some(m)) => {
             let socket = tokio::net::UdpSocket::from_std(bind_udp_reuse(v4)?)?;
@@ -485,7 +498,10 @@ async fn run_udp(
                     let mut assembler = LineAssembler::new(MAX_LINE_BYTES);
                     assembler.push(datagram, &mut lines);
                     assembler.finish(&mut lines);
-                    if deliver(&mut lines, Instant::now(), source, tx, shutdown).await.is_err() {
+                    if deliver(&mut lines, Instant::now(), source, tx, shutdown)
+                        .await
+                        .is_err()
+                    {
                         return;
                     }
                 }
@@ -542,7 +558,7 @@ async fn run_tcp_client(
     loop {
         let attempt = tokio::time::timeout(
             Duration::from_secs_f64(CONNECT_TIMEOUT_S),
-            tokio::net::TcpStream::connect(connect.to_string()),
+            tokio::net::TcpStream::connect(connect),
         );
         let stream = tokio::select! {
             r = attempt => r,
@@ -554,12 +570,20 @@ async fn run_tcp_client(
                 backoff.reset();
                 match read_stream(stream, source, tx, shutdown).await {
                     Err(_) => return,
-                    Ok(Ok(())) => tracing::warn!(source = %source, %connect, "TCP connection closed by the peer"),
-                    Ok(Err(e)) => tracing::warn!(source = %source, %connect, error = %e, "TCP connection failed"),
+                    Ok(Ok(())) => {
+                        tracing::warn!(source = %source, %connect, "TCP connection closed by the peer")
+                    }
+                    Ok(Err(e)) => {
+                        tracing::warn!(source = %source, %connect, error = %e, "TCP connection failed")
+                    }
                 }
             }
-            Ok(Err(e)) => tracing::warn!(source = %source, %connect, error = %e, "TCP connect failed"),
-            Err(_) => tracing::warn!(source = %source, %connect, timeout_s = CONNECT_TIMEOUT_S, "TCP connect timed out"),
+            Ok(Err(e)) => {
+                tracing::warn!(source = %source, %connect, error = %e, "TCP connect failed")
+            }
+            Err(_) => {
+                tracing::warn!(source = %source, %connect, timeout_s = CONNECT_TIMEOUT_S, "TCP connect timed out")
+            }
         }
         let wait = backoff.next();
         tracing::info!(source = %source, %connect, retry_s = wait.as_secs_f64(), "TCP reconnecting");
@@ -700,7 +724,12 @@ async fn read_serial(
         });
         match read {
             Err(_would_block) => continue,
-            Ok(Ok(0)) => return Ok(io::Error::new(io::ErrorKind::UnexpectedEof, "the tty hung up")),
+            Ok(Ok(0)) => {
+                return Ok(io::Error::new(
+                    io::ErrorKind::UnexpectedEof,
+                    "the tty hung up",
+                ));
+            }
             Ok(Ok(n)) => {
                 assembler.push(&buf[..n], &mut lines);
                 deliver(&mut lines, Instant::now(), source, tx, shutdown).await?;
@@ -728,10 +757,14 @@ async fn run_serial(
                 backoff.reset();
                 match read_serial(fd, source, tx, shutdown).await {
                     Err(_) => return,
-                    Ok(e) => tracing::warn!(source = %source, device = %device.display(), error = %e, "serial port failed"),
+                    Ok(e) => {
+                        tracing::warn!(source = %source, device = %device.display(), error = %e, "serial port failed")
+                    }
                 }
             }
-            Err(e) => tracing::warn!(source = %source, device = %device.display(), error = %e, "serial port cannot open"),
+            Err(e) => {
+                tracing::warn!(source = %source, device = %device.display(), error = %e, "serial port cannot open")
+            }
         }
         let wait = backoff.next();
         tracing::info!(source = %source, retry_s = wait.as_secs_f64(), "serial port reopening");
@@ -741,35 +774,61 @@ async fn run_serial(
     }
 }
 
-/// Calls `each` with every line of the recording, in order, with bounded memory.
-async fn for_each_line(
-    path: &Path,
-    mut each: impl AsyncFnMut(Vec<u8>) -> Result<(), Stop>,
-) -> io::Result<Result<(), Stop>> {
-    let mut file = tokio::fs::File::open(path).await?;
-    let mut assembler = LineAssembler::new(MAX_LINE_BYTES);
-    let mut buf = vec![0u8; 16_384];
-    let mut lines = Vec::new();
-    loop {
-        let n = file.read(&mut buf).await?;
-        if n == 0 {
-            assembler.finish(&mut lines);
-        } else {
-            assembler.push(&buf[..n], &mut lines);
-        }
-        for line in lines.drain(..) {
-            if let Err(stop) = each(line).await {
-                return Ok(Err(stop));
+/// The lines of a recording, in order, with bounded memory.
+struct FileLines {
+    file: tokio::fs::File,
+    assembler: LineAssembler,
+    buf: Vec<u8>,
+    pending: std::collections::VecDeque<Vec<u8>>,
+    done: bool,
+}
+
+impl FileLines {
+    async fn open(path: &Path) -> io::Result<Self> {
+        Ok(Self {
+            file: tokio::fs::File::open(path).await?,
+            assembler: LineAssembler::new(MAX_LINE_BYTES),
+            buf: vec![0u8; 16_384],
+            pending: std::collections::VecDeque::new(),
+            done: false,
+        })
+    }
+
+    /// The next line, `None` at the end.
+    async fn next(&mut self) -> io::Result<Option<Vec<u8>>> {
+        let mut lines = Vec::new();
+        loop {
+            if let Some(line) = self.pending.pop_front() {
+                return Ok(Some(line));
             }
-        }
-        if n == 0 {
-            return Ok(Ok(()));
+            if self.done {
+                return Ok(None);
+            }
+            let n = self.file.read(&mut self.buf).await?;
+            if n == 0 {
+                self.assembler.finish(&mut lines);
+                self.done = true;
+            } else {
+                self.assembler.push(&self.buf[..n], &mut lines);
+            }
+            self.pending.extend(lines.drain(..));
         }
     }
 }
 
 /// Half a day, seconds: a time going back more than this crossed midnight.
 const HALF_DAY_S: f64 = 43_200.0;
+
+/// Whether the recording has a line with a UTC time (RMC, ZDA, GGA) to pace the replay by.
+async fn has_utc_times(path: &Path) -> io::Result<bool> {
+    let mut lines = FileLines::open(path).await?;
+    while let Some(line) = lines.next().await? {
+        if line_utc_seconds_of_day(&line).is_some() {
+            return Ok(true);
+        }
+    }
+    Ok(false)
+}
 
 async fn run_file(
     path: &Path,
@@ -780,25 +839,16 @@ async fn run_file(
     tx: &mpsc::Sender<RawLine>,
     shutdown: &mut watch::Receiver<bool>,
 ) -> io::Result<()> {
-    // A first pass decides the pacing: UTC times when the recording has any, else the interval.
-    let mut timed = false;
-    for_each_line(path, async |line| {
-        if line_utc_seconds_of_day(&line).is_some() {
-            timed = true;
-            return Err(Stop::Closed);
-        }
-        Ok(())
-    })
-    .await?
-    .ok();
+    let timed = has_utc_times(path).await?;
     tracing::info!(source = %source, path = %path.display(), timed, speed_up, "replaying");
     loop {
+        let mut lines = FileLines::open(path).await?;
         let start = tokio::time::Instant::now();
         // Recording time since the first line, seconds.
         let mut offset_s = 0.0_f64;
         let mut last_utc: Option<f64> = None;
         let mut count = 0_u64;
-        let pass = for_each_line(path, async |bytes| {
+        while let Some(bytes) = lines.next().await? {
             if timed {
                 if let Some(t) = line_utc_seconds_of_day(&bytes) {
                     if let Some(last) = last_utc {
@@ -817,7 +867,7 @@ async fn run_file(
             let due = start + Duration::from_secs_f64(offset_s / speed_up);
             tokio::select! {
                 _ = tokio::time::sleep_until(due) => {}
-                _ = shutdown_requested(shutdown) => return Err(Stop::Shutdown),
+                _ = shutdown_requested(shutdown) => return Ok(()),
             }
             let line = RawLine {
                 bytes,
@@ -825,13 +875,9 @@ async fn run_file(
                 source: source.clone(),
             };
             tokio::select! {
-                r = tx.send(line) => r.map_err(|_| Stop::Closed),
-                _ = shutdown_requested(shutdown) => Err(Stop::Shutdown),
+                r = tx.send(line) => if r.is_err() { return Ok(()) },
+                _ = shutdown_requested(shutdown) => return Ok(()),
             }
-        })
-        .await?;
-        if pass.is_err() {
-            return Ok(());
         }
         if !loop_replay {
             tracing::info!(source = %source, lines = count, "replay finished");
@@ -861,7 +907,10 @@ mod tests {
     #[test]
     fn lines_across_chunks() {
         let out = lines_of(&[b"$A*00\r\n$B", b"C*00\r", b"\n\r\n\n$D"], 1024);
-        assert_eq!(out, vec![b"$A*00\r".to_vec(), b"$BC*00\r".to_vec(), b"$D".to_vec()]);
+        assert_eq!(
+            out,
+            vec![b"$A*00\r".to_vec(), b"$BC*00\r".to_vec(), b"$D".to_vec()]
+        );
     }
 
     #[test]
@@ -911,7 +960,9 @@ mod tests {
         .expect("config");
         assert_eq!(c.source.len(), 4);
         assert!(c.source.iter().all(|s| s.validate().is_ok()));
-        let bad: Result<C, _> = toml::from_str("[[source]]\nkind = \"serial\"\ndevice = \"/dev/x\"\nbaud = 4800\nparity = \"E\"\n");
+        let bad: Result<C, _> = toml::from_str(
+            "[[source]]\nkind = \"serial\"\ndevice = \"/dev/x\"\nbaud = 4800\nparity = \"E\"\n",
+        );
         assert!(bad.is_err());
         let s = NmeaSource::Serial {
             device: "/dev/x".into(),
