@@ -7,12 +7,15 @@
 //!   filters, speed terms, viscous roll damping, diffraction transfer functions).
 //! * [`restoring`]: Froude-Krylov + hydrostatic loads on the instantaneous wetted hull
 //!   (Sec 1 [3.1.2]).
+//! * [`loads`]: the force terms as parts ([`loads::Load`]: own states, derivative, generalised
+//!   force, mass-matrix part), one per term; more (anti-rolling tank, fins) plug in.
 //! * [`input`]: the wave input of one realization at the stations and the diffraction forces,
 //!   synthesised once per (Tz, β, V, seed) for unit Hs and reused for every Hs (linear in Hs).
-//! * [`simulate`]: the integrator (fixed-step RK4 on motions and radiation states) and the
-//!   calm-water equilibrium of the model.
+//! * [`simulate`]: the integrator (fixed-step RK4 on the state layout assembled from the loads)
+//!   and the calm-water equilibrium of the model.
 
 pub mod input;
+pub mod loads;
 pub mod model;
 pub mod restoring;
 pub mod simulate;

@@ -11,12 +11,22 @@
 
 use super::TimeDomainError;
 use super::input::WaveInput;
+use super::loads::{Load, Sea, ShipLoads, Slot, Stage, about_g};
 use super::model::MotionModel;
-use super::restoring::{PressureLoad, SectionRestoring, StationWave};
+use super::restoring::{SectionRestoring, StationWave};
 use crate::geometry::Hull;
 use crate::hydrostatics::Pose;
 use crate::units::G;
-use nalgebra::{Matrix2, Vector2, Vector3};
+use nalgebra::{DMatrix, Matrix2, Vector2, Vector3};
+
+/// The slot of the first load of a layout of `n_q` degrees of freedom: its own coordinates
+/// after the body's, its first-order states after all positions and rates.
+fn first_slot(n_q: usize) -> Slot {
+    Slot {
+        dof: BODY,
+        state: 2 * n_q,
+    }
+}
 
 /// Calm-water equilibrium of the model: earth height of G (m) and trim (rad) with zero heel.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -44,13 +54,6 @@ pub fn pose_of(cog_m: [f64; 3], zg: f64, phi: f64, theta: f64) -> Pose {
         heel_rad: phi,
         trim_rad: theta,
     }
-}
-
-/// Force and moments about G: [F_z − W, M_x, M_y] (N, N·m) for the load at `pose`.
-fn about_g(load: &PressureLoad, pose: &Pose, cog_m: [f64; 3], weight_n: f64) -> [f64; 3] {
-    let rg = pose.to_earth(Vector3::new(cog_m[0], cog_m[1], cog_m[2]));
-    let m = load.moment_nm - rg.cross(&load.force_n);
-    [load.force_n.z - weight_n, m.x, m.y]
 }
 
 /// Newton iteration for heave and trim of the calm-water equilibrium of `restoring` with the
@@ -151,112 +154,30 @@ pub struct Record {
     pub capsized_at_s: Option<f64>,
 }
 
-/// Per-station integrals of the calm wetted section (earth frame at the equilibrium, upright)
-/// for the linear correction of the transverse pressure gradient's decay with depth: the planar
-/// head of [`super::restoring`] keeps ∂h/∂y = ∂η/∂y at every depth, where linear theory has
-/// ∂η/∂y·e^{kz}. The difference, taken as q = g·y·z below the calm level (g = ∂²h/∂y∂z, the
-/// chord of the decay over the draft, zero at z = 0 so the closing of the wetted region is not
-/// touched), gives per unit length f_y = −ρg·g·∫z dA and m_x = −ρg·g·∫(y² − z²) dA on the
-/// mean wetted section. Without it the roll excitation of a low-GM ship in beam seas is tens of
-/// per cent too high (the lateral-force lever partly cancels the waterplane term, as in GM).
-#[derive(Debug, Clone)]
-struct TransverseDecay {
-    /// ∫ z dA · Δx, m⁴ (earth z, negative).
-    sz_dx: Vec<f64>,
-    /// ∫ (y² − z²) dA · Δx, m⁵.
-    j_dx: Vec<f64>,
-}
-
-impl TransverseDecay {
-    fn new(hull: &Hull, restoring: &SectionRestoring, pose: &Pose) -> TransverseDecay {
-        let xs = restoring.stations_x_m();
-        let dx = restoring.stations_dx_m();
-        let mut sz_dx = Vec::with_capacity(xs.len());
-        let mut j_dx = Vec::with_capacity(xs.len());
-        for (&x, &w) in xs.iter().zip(dx) {
-            let t = pose.draft_at(x);
-            let (mut sz, mut j) = (0.0, 0.0);
-            if let Some(sec) = hull.section_at(x) {
-                let (z0, z1) = (sec.keel_z_m(), t.min(sec.top_z_m()));
-                let n = 64;
-                if z1 > z0 {
-                    let h = (z1 - z0) / n as f64;
-                    for k in 0..=n {
-                        let zb = z0 + h * k as f64;
-                        let wk = if k == 0 || k == n {
-                            1.0
-                        } else if k % 2 == 1 {
-                            4.0
-                        } else {
-                            2.0
-                        } * h
-                            / 3.0;
-                        let y = sec.half_breadth_at(zb);
-                        let ze = zb - t;
-                        sz += wk * 2.0 * y * ze;
-                        j += wk * (2.0 * y * y * y / 3.0 - 2.0 * y * ze * ze);
-                    }
-                }
-            }
-            sz_dx.push(sz * w);
-            j_dx.push(j * w);
-        }
-        TransverseDecay { sz_dx, j_dx }
-    }
-}
-
 /// The integrator for one model, one restoring model and one wave input; reusable over Hs.
-pub struct Simulator<'a> {
+///
+/// Generic over its set of loads `L` (static dispatch: the force terms are inlined into the
+/// step): by default the ship's [`ShipLoads`]; [`Simulator::with_load`] adds more (an
+/// anti-rolling tank, fins) without changing the step. The state layout and the mass matrix
+/// are assembled from the loads (see [`super::loads`]).
+pub struct Simulator<'a, L: Load = ShipLoads<'a>> {
     model: &'a MotionModel,
-    restoring: &'a SectionRestoring,
-    decay: TransverseDecay,
     eq: Equilibrium,
-    /// Flattened filters: (row, col, order, offset, A row-major, B, C).
-    filters: Vec<Filter>,
-    speed: Option<Filter>,
-    /// Index in `filters` of K33 (the speed terms read its C·A⁻¹ output).
-    k33: Option<usize>,
+    loads: L,
+    /// Degrees of freedom n_q (3 body + the loads' own).
+    n_q: usize,
+    /// Whole state: 2·n_q + the loads' first-order states.
     n_states: usize,
+    /// Inverse of the assembled n_q × n_q mass matrix, row-major.
+    mass_inv: Vec<f64>,
 }
 
-#[derive(Debug, Clone)]
-struct Filter {
-    row: usize,
-    col: usize,
-    n: usize,
-    offset: usize,
-    a: Vec<f64>,
-    b: Vec<f64>,
-    c: Vec<f64>,
-    c_ainv: Vec<f64>,
-}
-
-impl Filter {
-    fn output(&self, y: &[f64]) -> f64 {
-        (0..self.n).map(|i| self.c[i] * y[self.offset + i]).sum()
-    }
-    fn output_ainv(&self, y: &[f64]) -> f64 {
-        (0..self.n)
-            .map(|i| self.c_ainv[i] * y[self.offset + i])
-            .sum()
-    }
-    fn derivative(&self, y: &[f64], u: f64, dy: &mut [f64]) {
-        for i in 0..self.n {
-            let mut s = self.b[i] * u;
-            for j in 0..self.n {
-                s += self.a[i * self.n + j] * y[self.offset + j];
-            }
-            dy[self.offset + i] = s;
-        }
-    }
-}
-
-/// Number of motion states (positions and velocities of heave, roll, pitch).
-const MOTION: usize = 6;
+/// Degrees of freedom of the body (heave, roll, pitch).
+const BODY: usize = 3;
 
 impl<'a> Simulator<'a> {
-    /// Prepares the integration for the ship of `hull`; finds the calm-water equilibrium from the
-    /// condition's `start`.
+    /// Prepares the integration for the ship of `hull` with the ship's loads ([`ShipLoads`]);
+    /// finds the calm-water equilibrium from the condition's `start`.
     pub fn new(
         model: &'a MotionModel,
         restoring: &'a SectionRestoring,
@@ -264,51 +185,48 @@ impl<'a> Simulator<'a> {
         start: &Pose,
     ) -> Result<Simulator<'a>, TimeDomainError> {
         let eq = equilibrium(model, restoring, start)?;
-        let decay = TransverseDecay::new(
-            hull,
-            restoring,
-            &pose_of(model.cog_m, eq.zg_earth_m, 0.0, eq.trim_rad),
-        );
-        let mut offset = MOTION;
-        let mut filters = Vec::new();
-        let flat = |f: &super::model::RadiationFilter, offset: usize| {
-            let n = f.model.order();
-            Filter {
-                row: f.row,
-                col: f.col,
-                n,
-                offset,
-                a: (0..n * n).map(|k| f.model.a[(k / n, k % n)]).collect(),
-                b: f.model.b.iter().copied().collect(),
-                c: f.model.c.iter().copied().collect(),
-                c_ainv: f.c_ainv.iter().copied().collect(),
-            }
-        };
-        for f in &model.filters {
-            filters.push(flat(f, offset));
-            offset += f.model.order();
-        }
-        let speed = if model.speed_ms > 0.0 {
-            model.k33().map(|f| {
-                let mut s = flat(f, offset);
-                s.col = 2;
-                offset += s.n;
-                s
-            })
-        } else {
-            None
-        };
-        let k33 = filters.iter().position(|f| f.row == 0 && f.col == 0);
-        Ok(Simulator {
+        let loads = ShipLoads::new(
             model,
             restoring,
-            decay,
+            hull,
+            &pose_of(model.cog_m, eq.zg_earth_m, 0.0, eq.trim_rad),
+        );
+        Simulator::assemble(model, eq, loads)
+    }
+}
+
+impl<'a, L: Load> Simulator<'a, L> {
+    /// Lays out the states of `loads` and assembles and inverts the mass matrix: the rigid
+    /// body (m, Ixx, Iyy about G) plus each load's part.
+    fn assemble(
+        model: &'a MotionModel,
+        eq: Equilibrium,
+        loads: L,
+    ) -> Result<Simulator<'a, L>, TimeDomainError> {
+        let n_q = BODY + loads.n_dofs();
+        let mut mass = DMatrix::<f64>::zeros(n_q, n_q);
+        mass[(0, 0)] += model.mass_kg;
+        mass[(1, 1)] += model.inertia_kg_m2[0];
+        mass[(2, 2)] += model.inertia_kg_m2[1];
+        loads.add_mass(first_slot(n_q), &mut mass);
+        let inv = mass.try_inverse().ok_or_else(|| {
+            TimeDomainError::Input(format!("singular {n_q} × {n_q} mass matrix of the loads"))
+        })?;
+        let mass_inv = (0..n_q * n_q).map(|k| inv[(k / n_q, k % n_q)]).collect();
+        Ok(Simulator {
+            model,
             eq,
-            filters,
-            speed,
-            k33,
-            n_states: offset,
+            n_q,
+            n_states: 2 * n_q + loads.n_states(),
+            loads,
+            mass_inv,
         })
+    }
+
+    /// The same integrator with one more load `extra` (its states after the present ones, its
+    /// force added after theirs); the layout and the mass matrix are assembled anew.
+    pub fn with_load<E: Load>(self, extra: E) -> Result<Simulator<'a, (L, E)>, TimeDomainError> {
+        Simulator::assemble(self.model, self.eq, (self.loads, extra))
     }
 
     /// The calm-water equilibrium the motions are measured from.
@@ -316,15 +234,29 @@ impl<'a> Simulator<'a> {
         self.eq
     }
 
-    /// Largest stable explicit step for the radiation filters (RK4 stability ≈ 2.5/|λ|max), s.
+    /// Degrees of freedom of the layout (3 body + the loads' own).
+    pub fn n_dofs(&self) -> usize {
+        self.n_q
+    }
+
+    /// Length of the whole state (positions, rates, first-order states of the loads).
+    pub fn n_states(&self) -> usize {
+        self.n_states
+    }
+
+    /// Largest stable explicit step for the loads' first-order dynamics (RK4 stability
+    /// ≈ 2.5/|λ|max; the radiation filters' poles for the ship), s.
     pub fn max_dt_s(&self) -> f64 {
-        let p = self.model.fastest_pole();
+        let p = self.loads.fastest_rate();
         if p > 0.0 { 2.5 / p } else { f64::INFINITY }
     }
 
+    /// The derivative of the state `y` at time `t_s` in the sea `sea` (station waves
+    /// unscaled; scaled here into `scaled`), with `force` a scratch of length n_q.
     #[allow(clippy::too_many_arguments)]
     fn rhs(
         &self,
+        t_s: f64,
         y: &[f64],
         dy: &mut [f64],
         waves: &[StationWave],
@@ -332,14 +264,11 @@ impl<'a> Simulator<'a> {
         diffraction: &[f64; 3],
         scale: f64,
         scaled: &mut [StationWave],
+        force: &mut [f64],
     ) {
         let m = self.model;
-        let pose = pose_of(
-            m.cog_m,
-            self.eq.zg_earth_m + y[0],
-            y[1],
-            self.eq.trim_rad + y[2],
-        );
+        let zg = self.eq.zg_earth_m + y[0];
+        let pose = pose_of(m.cog_m, zg, y[1], self.eq.trim_rad + y[2]);
         for (o, w) in scaled.iter_mut().zip(waves) {
             *o = StationWave {
                 eta_m: w.eta_m * scale,
@@ -348,44 +277,31 @@ impl<'a> Simulator<'a> {
                 dhead_dz: w.dhead_dz * scale,
             };
         }
-        let load = self.restoring.load(&pose, scaled);
-        let mut f = about_g(&load, &pose, m.cog_m, m.mass_kg * G);
-        // Linear correction for the decay of the transverse gradient with depth (see
-        // `TransverseDecay`), roll moment about G (G at earth height zg: + zg·F_y).
-        let rho_g = m.strips.rho_kg_m3 * G;
-        let (mut fy, mut mx) = (0.0, 0.0);
-        for ((g, sz), j) in slope_dz.iter().zip(&self.decay.sz_dx).zip(&self.decay.j_dx) {
-            fy -= rho_g * g * scale * sz;
-            mx -= rho_g * g * scale * j;
-        }
-        f[1] += mx + (self.eq.zg_earth_m + y[0]) * fy;
-        for (fi, d) in f.iter_mut().zip(diffraction) {
-            *fi += d * scale;
-        }
-        let v = [y[3], y[4], y[5]];
-        for flt in &self.filters {
-            f[flt.row] -= flt.output(y);
-            flt.derivative(y, v[flt.col], dy);
-        }
-        if let Some(sp) = &self.speed {
-            let u = m.speed_ms;
-            let a33 = m.added_mass_inf[(0, 0)];
-            // K33 driven by the pitch velocity: its C·A⁻¹ output is K33∗θ.
-            sp.derivative(y, v[2], dy);
-            f[0] -= u * sp.output_ainv(y) + u * a33 * v[2];
-            if let Some(k33) = self.k33.map(|k| &self.filters[k]) {
-                f[2] += u * k33.output_ainv(y);
+        let n_q = self.n_q;
+        force.fill(0.0);
+        let stage = Stage {
+            t_s,
+            y,
+            n_q,
+            pose,
+            zg_earth_m: zg,
+            sea: Sea {
+                scale,
+                waves: scaled,
+                slope_dz,
+                diffraction,
+            },
+        };
+        self.loads.eval(&stage, first_slot(n_q), dy, force);
+        dy[..n_q].copy_from_slice(&y[n_q..2 * n_q]);
+        for i in 0..n_q {
+            let row = &self.mass_inv[i * n_q..(i + 1) * n_q];
+            let mut a = 0.0;
+            for (mij, fj) in row.iter().zip(force.iter()) {
+                a += mij * fj;
             }
-            f[2] += u * a33 * v[0] + u * u * a33 * y[2];
+            dy[n_q + i] = a;
         }
-        f[1] -= m.roll_damping.moment(v[1]);
-        let acc = m.mass_inv * Vector3::new(f[0], f[1], f[2]);
-        dy[0] = v[0];
-        dy[1] = v[1];
-        dy[2] = v[2];
-        dy[3] = acc.x;
-        dy[4] = acc.y;
-        dy[5] = acc.z;
     }
 
     /// Runs one simulation of the sea `input` at significant height `hs_m` (m) and keeps the
@@ -482,6 +398,7 @@ impl<'a> Simulator<'a> {
         let mut g = [vec![0.0; ns], vec![0.0; ns], vec![0.0; ns]];
         let mut d = [[0.0; 3]; 3];
         let mut scaled = vec![StationWave::default(); ns];
+        let mut force = vec![0.0; self.n_q];
         let ramp_steps = (ramp_s / dt).round() as u64;
         let total = ramp_steps + (opts.duration_s / dt).round() as u64;
         let every = opts.record_every.max(1);
@@ -510,19 +427,60 @@ impl<'a> Simulator<'a> {
                 hs_m * ramp(t + 0.5 * dt),
                 hs_m * ramp(t + dt),
             );
-            self.rhs(&y, &mut k1, &w[0], &g[0], &d[0], s0, &mut scaled);
+            let (t1, t2) = (t + 0.5 * dt, t + dt);
+            self.rhs(
+                t,
+                &y,
+                &mut k1,
+                &w[0],
+                &g[0],
+                &d[0],
+                s0,
+                &mut scaled,
+                &mut force,
+            );
             for i in 0..n {
                 tmp[i] = y[i] + 0.5 * dt * k1[i];
             }
-            self.rhs(&tmp, &mut k2, &w[1], &g[1], &d[1], s1, &mut scaled);
+            self.rhs(
+                t1,
+                &tmp,
+                &mut k2,
+                &w[1],
+                &g[1],
+                &d[1],
+                s1,
+                &mut scaled,
+                &mut force,
+            );
             for i in 0..n {
                 tmp[i] = y[i] + 0.5 * dt * k2[i];
             }
-            self.rhs(&tmp, &mut k3, &w[1], &g[1], &d[1], s1, &mut scaled);
+            self.rhs(
+                t1,
+                &tmp,
+                &mut k3,
+                &w[1],
+                &g[1],
+                &d[1],
+                s1,
+                &mut scaled,
+                &mut force,
+            );
             for i in 0..n {
                 tmp[i] = y[i] + dt * k3[i];
             }
-            self.rhs(&tmp, &mut k4, &w[2], &g[2], &d[2], s2, &mut scaled);
+            self.rhs(
+                t2,
+                &tmp,
+                &mut k4,
+                &w[2],
+                &g[2],
+                &d[2],
+                s2,
+                &mut scaled,
+                &mut force,
+            );
             for i in 0..n {
                 y[i] += dt / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }

@@ -1,0 +1,536 @@
+//! The force terms of the equations of motion as parts (NR 667 Sec 1 [3.1.1], App 2 [3.2.3]):
+//! one [`Load`] per physical term, each with its own states, its derivative, its generalised
+//! force on heave, roll and pitch (and on its own degrees of freedom) and any contribution to
+//! the mass matrix. The integrator of [`super::simulate`] knows nothing of the terms: it lays
+//! the states out, assembles and inverts the mass matrix once, and at every Runge-Kutta stage
+//! hands each load the body state, the time and the sea.
+//!
+//! The ship's terms ([`ShipLoads`], in the order they are summed):
+//!
+//! | load | term | own states |
+//! |---|---|---|
+//! | [`Restoring`] | Froude-Krylov + hydrostatic pressure on the wetted sections (Sec 1 [3.1.2]), with the linear correction of the transverse gradient's decay with depth | — |
+//! | [`Diffraction`] | linear diffraction of strip theory, synthesised with the sea | — |
+//! | [`Radiation`] | Cummins memory Σ K_ij ∗ ẋ_j as state-space filters (App 2 [3.2.3]); A∞ in the mass matrix | the filter states |
+//! | [`SpeedTerms`] | the STF speed terms to first order in U (see [`super::model`]) | K33 driven by the pitch velocity |
+//! | [`ViscousRoll`] | B1·φ̇ + B2·φ̇·\|φ̇\| (Sec 1 [3.2.5]) | — |
+//!
+//! More loads (an anti-rolling tank with its fluid angle as a degree of freedom, fins) plug in
+//! with [`super::simulate::Simulator::with_load`]: the pair `(L, E)` of two loads is a load,
+//! so the step is generic over the whole set and dispatched statically (no trait objects in
+//! the inner loop).
+//!
+//! **State layout** (assembled by the solver): with n_q = 3 + Σ own degrees of freedom,
+//! `y = [q (n_q), q̇ (n_q), first-order states of the loads in order]`, q = (ζ, φ, θ, own
+//! coordinates…): ζ heave of G from the equilibrium (m, up), φ heel (rad, starboard down), θ trim
+//! from the equilibrium (rad, bow down). The mass matrix is n_q × n_q: the rigid body (m, Ixx,
+//! Iyy about G) plus each load's part.
+
+use super::model::{MotionModel, RadiationFilter};
+use super::restoring::{PressureLoad, SectionRestoring, StationWave};
+use crate::damping::LinearQuadratic;
+use crate::geometry::Hull;
+use crate::hydrostatics::Pose;
+use crate::units::G;
+use nalgebra::{DMatrix, Vector3};
+
+/// Where a load's own unknowns are in the assembled layout: its first degree of freedom in q
+/// (index ≥ 3; q̇ of it is at `n_q + dof`) and its first first-order state in y.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Slot {
+    /// Index in q of the load's first own degree of freedom.
+    pub dof: usize,
+    /// Index in y of the load's first own first-order state.
+    pub state: usize,
+}
+
+impl Slot {
+    /// The slot of the load that follows `load` in the layout.
+    pub fn after(self, load: &impl Load) -> Slot {
+        Slot {
+            dof: self.dof + load.n_dofs(),
+            state: self.state + load.n_states(),
+        }
+    }
+}
+
+/// The sea at one Runge-Kutta stage, from [`super::input::WaveInput`]: the station waves
+/// already scaled by Hs × ramp, the other quantities for unit Hs with their factor `scale`.
+#[derive(Debug, Clone, Copy)]
+pub struct Sea<'s> {
+    /// Hs × ramp factor, m (multiplies the unit-Hs quantities).
+    pub scale: f64,
+    /// The incident wave at every restoring station, scaled.
+    pub waves: &'s [StationWave],
+    /// ∂²h/∂y∂z at every station for unit Hs, 1/m (see [`Restoring`]).
+    pub slope_dz: &'s [f64],
+    /// Diffraction force and moments for unit Hs: heave N, roll and pitch N·m, about G.
+    pub diffraction: &'s [f64; 3],
+}
+
+/// What every load sees at one Runge-Kutta stage.
+#[derive(Debug, Clone, Copy)]
+pub struct Stage<'s> {
+    /// Time from the start of the run (ramp included), s.
+    pub t_s: f64,
+    /// The whole state of the layout (see the module docs).
+    pub y: &'s [f64],
+    /// Number of degrees of freedom n_q (3 body + the loads' own).
+    pub n_q: usize,
+    /// The pose of the body at this state.
+    pub pose: Pose,
+    /// Earth height of G, m (negative below the calm water).
+    pub zg_earth_m: f64,
+    /// The sea at this instant.
+    pub sea: Sea<'s>,
+}
+
+impl Stage<'_> {
+    /// Coordinate `i` of q (0 heave m, 1 roll rad, 2 pitch rad, then the loads' own).
+    #[inline(always)]
+    pub fn q(&self, i: usize) -> f64 {
+        self.y[i]
+    }
+    /// Rate of coordinate `i` of q.
+    #[inline(always)]
+    pub fn q_dot(&self, i: usize) -> f64 {
+        self.y[self.n_q + i]
+    }
+}
+
+/// One term of the equations of motion, with its own states.
+///
+/// A load may have own **degrees of freedom** (second order: the solver keeps their position
+/// and rate and solves their acceleration with the body's through the assembled mass matrix;
+/// an anti-rolling tank's fluid angle) and own **first-order states** (radiation filters). At
+/// each stage it adds its generalised force to `force` (length n_q: heave N, roll and pitch
+/// N·m about G, then its own coordinates at `slot.dof`) and writes the derivative of its
+/// first-order states to `dy[slot.state..]`.
+pub trait Load {
+    /// Own degrees of freedom (second order).
+    fn n_dofs(&self) -> usize {
+        0
+    }
+    /// Own first-order states.
+    fn n_states(&self) -> usize {
+        0
+    }
+    /// Adds this load's part of the n_q × n_q mass matrix (kg, kg·m, kg·m²).
+    fn add_mass(&self, _slot: Slot, _mass: &mut DMatrix<f64>) {}
+    /// Largest rate of the own first-order dynamics, 1/s (the explicit step must resolve it).
+    fn fastest_rate(&self) -> f64 {
+        0.0
+    }
+    /// Adds the generalised force at `stage` to `force` and writes the derivative of the own
+    /// first-order states to `dy` (whole-layout slices; own parts at `slot`).
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]);
+}
+
+/// Two loads are one: their states follow each other (`A` first), their forces add. Nest pairs
+/// to add more.
+impl<A: Load, B: Load> Load for (A, B) {
+    #[inline]
+    fn n_dofs(&self) -> usize {
+        self.0.n_dofs() + self.1.n_dofs()
+    }
+    #[inline]
+    fn n_states(&self) -> usize {
+        self.0.n_states() + self.1.n_states()
+    }
+    fn add_mass(&self, slot: Slot, mass: &mut DMatrix<f64>) {
+        self.0.add_mass(slot, mass);
+        self.1.add_mass(slot.after(&self.0), mass);
+    }
+    fn fastest_rate(&self) -> f64 {
+        self.0.fastest_rate().max(self.1.fastest_rate())
+    }
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
+        self.0.eval(stage, slot, dy, force);
+        self.1.eval(stage, slot.after(&self.0), dy, force);
+    }
+}
+
+/// Force and moments about G: [F_z − W, M_x, M_y] (N, N·m) for the load at `pose`.
+pub(super) fn about_g(
+    load: &PressureLoad,
+    pose: &Pose,
+    cog_m: [f64; 3],
+    weight_n: f64,
+) -> [f64; 3] {
+    let rg = pose.to_earth(Vector3::new(cog_m[0], cog_m[1], cog_m[2]));
+    let m = load.moment_nm - rg.cross(&load.force_n);
+    [load.force_n.z - weight_n, m.x, m.y]
+}
+
+/// Per-station integrals of the calm wetted section (earth frame at the equilibrium, upright)
+/// for the linear correction of the transverse pressure gradient's decay with depth: the planar
+/// head of [`super::restoring`] keeps ∂h/∂y = ∂η/∂y at every depth, where linear theory has
+/// ∂η/∂y·e^{kz}. The difference, taken as q = g·y·z below the calm level (g = ∂²h/∂y∂z, the
+/// chord of the decay over the draft, zero at z = 0 so the closing of the wetted region is not
+/// touched), gives per unit length f_y = −ρg·g·∫z dA and m_x = −ρg·g·∫(y² − z²) dA on the
+/// mean wetted section. Without it the roll excitation of a low-GM ship in beam seas is tens of
+/// per cent too high (the lateral-force lever partly cancels the waterplane term, as in GM).
+#[derive(Debug, Clone)]
+struct TransverseDecay {
+    /// ∫ z dA · Δx, m⁴ (earth z, negative).
+    sz_dx: Vec<f64>,
+    /// ∫ (y² − z²) dA · Δx, m⁵.
+    j_dx: Vec<f64>,
+}
+
+impl TransverseDecay {
+    fn new(hull: &Hull, restoring: &SectionRestoring, pose: &Pose) -> TransverseDecay {
+        let xs = restoring.stations_x_m();
+        let dx = restoring.stations_dx_m();
+        let mut sz_dx = Vec::with_capacity(xs.len());
+        let mut j_dx = Vec::with_capacity(xs.len());
+        for (&x, &w) in xs.iter().zip(dx) {
+            let t = pose.draft_at(x);
+            let (mut sz, mut j) = (0.0, 0.0);
+            if let Some(sec) = hull.section_at(x) {
+                let (z0, z1) = (sec.keel_z_m(), t.min(sec.top_z_m()));
+                let n = 64;
+                if z1 > z0 {
+                    let h = (z1 - z0) / n as f64;
+                    for k in 0..=n {
+                        let zb = z0 + h * k as f64;
+                        let wk = if k == 0 || k == n {
+                            1.0
+                        } else if k % 2 == 1 {
+                            4.0
+                        } else {
+                            2.0
+                        } * h
+                            / 3.0;
+                        let y = sec.half_breadth_at(zb);
+                        let ze = zb - t;
+                        sz += wk * 2.0 * y * ze;
+                        j += wk * (2.0 * y * y * y / 3.0 - 2.0 * y * ze * ze);
+                    }
+                }
+            }
+            sz_dx.push(sz * w);
+            j_dx.push(j * w);
+        }
+        TransverseDecay { sz_dx, j_dx }
+    }
+}
+
+/// Froude-Krylov + hydrostatic pressure on the instantaneous wetted hull by sections
+/// ([`SectionRestoring`], Sec 1 [3.1.2]) minus the weight, about G, with the linear correction
+/// of the transverse gradient's decay with depth ([`TransverseDecay`]).
+#[derive(Debug, Clone)]
+pub struct Restoring<'a> {
+    restoring: &'a SectionRestoring,
+    decay: TransverseDecay,
+    cog_m: [f64; 3],
+    weight_n: f64,
+    rho_g: f64,
+}
+
+impl<'a> Restoring<'a> {
+    /// The restoring of `model`'s ship by the sections of `restoring`; the decay correction is
+    /// integrated on the hull's sections at the calm-water equilibrium `equilibrium_pose`.
+    pub fn new(
+        model: &MotionModel,
+        restoring: &'a SectionRestoring,
+        hull: &Hull,
+        equilibrium_pose: &Pose,
+    ) -> Restoring<'a> {
+        Restoring {
+            restoring,
+            decay: TransverseDecay::new(hull, restoring, equilibrium_pose),
+            cog_m: model.cog_m,
+            weight_n: model.mass_kg * G,
+            rho_g: model.strips.rho_kg_m3 * G,
+        }
+    }
+}
+
+impl Load for Restoring<'_> {
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        let sea = &stage.sea;
+        let load = self.restoring.load(&stage.pose, sea.waves);
+        let f = about_g(&load, &stage.pose, self.cog_m, self.weight_n);
+        force[0] += f[0];
+        force[1] += f[1];
+        force[2] += f[2];
+        // Roll moment of the decay correction about G (G at earth height zg: + zg·F_y).
+        let (mut fy, mut mx) = (0.0, 0.0);
+        for ((g, sz), j) in sea
+            .slope_dz
+            .iter()
+            .zip(&self.decay.sz_dx)
+            .zip(&self.decay.j_dx)
+        {
+            fy -= self.rho_g * g * sea.scale * sz;
+            mx -= self.rho_g * g * sea.scale * j;
+        }
+        force[1] += mx + stage.zg_earth_m * fy;
+    }
+}
+
+/// Linear diffraction force of strip theory (synthesised per wave component with the sea,
+/// [`super::input`]), scaled by Hs × ramp.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Diffraction;
+
+impl Load for Diffraction {
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        for (fi, d) in force.iter_mut().zip(stage.sea.diffraction) {
+            *fi += d * stage.sea.scale;
+        }
+    }
+}
+
+/// One state-space filter, flattened: force DOF `row` from the input of DOF `col`, its states
+/// at `offset` from the owning load's first state.
+#[derive(Debug, Clone)]
+struct Filter {
+    row: usize,
+    col: usize,
+    n: usize,
+    offset: usize,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    c_ainv: Vec<f64>,
+}
+
+impl Filter {
+    fn flat(f: &RadiationFilter, offset: usize) -> Filter {
+        let n = f.model.order();
+        Filter {
+            row: f.row,
+            col: f.col,
+            n,
+            offset,
+            a: (0..n * n).map(|k| f.model.a[(k / n, k % n)]).collect(),
+            b: f.model.b.iter().copied().collect(),
+            c: f.model.c.iter().copied().collect(),
+            c_ainv: f.c_ainv.iter().copied().collect(),
+        }
+    }
+    #[inline(always)]
+    fn output(&self, y: &[f64], base: usize) -> f64 {
+        let o = base + self.offset;
+        (0..self.n).map(|i| self.c[i] * y[o + i]).sum()
+    }
+    #[inline(always)]
+    fn output_ainv(&self, y: &[f64], base: usize) -> f64 {
+        let o = base + self.offset;
+        (0..self.n).map(|i| self.c_ainv[i] * y[o + i]).sum()
+    }
+    #[inline(always)]
+    fn derivative(&self, y: &[f64], base: usize, u: f64, dy: &mut [f64]) {
+        let o = base + self.offset;
+        for i in 0..self.n {
+            let mut s = self.b[i] * u;
+            for j in 0..self.n {
+                s += self.a[i * self.n + j] * y[o + j];
+            }
+            dy[o + i] = s;
+        }
+    }
+}
+
+/// Radiation memory Σⱼ ∫K_ij(t−τ)ẋⱼ(τ)dτ through the state-space filters of the zero-speed
+/// retardation functions (Cummins, App 2 [3.2.3]); the infinite-frequency added mass A∞ goes
+/// into the mass matrix.
+#[derive(Debug, Clone)]
+pub struct Radiation {
+    filters: Vec<Filter>,
+    n_states: usize,
+    added_mass_inf: [[f64; 3]; 3],
+    fastest_pole: f64,
+    /// Offset of the K33 filter's states from this load's first state.
+    k33_offset: Option<usize>,
+}
+
+impl Radiation {
+    /// The radiation filters and A∞ of `model`.
+    pub fn new(model: &MotionModel) -> Radiation {
+        let mut offset = 0;
+        let mut filters = Vec::with_capacity(model.filters.len());
+        for f in &model.filters {
+            filters.push(Filter::flat(f, offset));
+            offset += f.model.order();
+        }
+        let k33_offset = filters
+            .iter()
+            .find(|f| f.row == 0 && f.col == 0)
+            .map(|f| f.offset);
+        let a = &model.added_mass_inf;
+        Radiation {
+            filters,
+            n_states: offset,
+            added_mass_inf: [
+                [a[(0, 0)], a[(0, 1)], a[(0, 2)]],
+                [a[(1, 0)], a[(1, 1)], a[(1, 2)]],
+                [a[(2, 0)], a[(2, 1)], a[(2, 2)]],
+            ],
+            fastest_pole: model.fastest_pole(),
+            k33_offset,
+        }
+    }
+}
+
+impl Load for Radiation {
+    #[inline(always)]
+    fn n_states(&self) -> usize {
+        self.n_states
+    }
+    fn add_mass(&self, _slot: Slot, mass: &mut DMatrix<f64>) {
+        for (i, row) in self.added_mass_inf.iter().enumerate() {
+            for (j, a) in row.iter().enumerate() {
+                mass[(i, j)] += a;
+            }
+        }
+    }
+    fn fastest_rate(&self) -> f64 {
+        self.fastest_pole
+    }
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
+        let y = stage.y;
+        for flt in &self.filters {
+            force[flt.row] -= flt.output(y, slot.state);
+            flt.derivative(y, slot.state, stage.q_dot(flt.col), dy);
+        }
+    }
+}
+
+/// The STF speed terms to first order in U with the heave kernel (see [`super::model`]): in F₃
+/// −U·(K₃₃∗θ) − U·A₃₃∞·θ̇; in F₅ +U·(K₃₃∗ζ) + U·A₃₃∞·ζ̇ + U²·A₃₃∞·θ. K₃₃∗θ comes from a copy of
+/// the K33 filter driven by the pitch velocity (this load's states), K₃₃∗ζ from the radiation
+/// load's K33 filter, both through C·A⁻¹ (exact because the fit has K(0) = 0).
+///
+/// It reads the radiation load's K33 states, so in a load set it must come right after that
+/// [`Radiation`] (as in [`ShipLoads`]): they are then `k33_back` states before its own.
+#[derive(Debug, Clone)]
+pub struct SpeedTerms {
+    speed_ms: f64,
+    a33_inf: f64,
+    /// The K33 filter driven by the pitch velocity (none at zero speed or without K33).
+    pitch_k33: Option<Filter>,
+    /// How many states before this load's first the radiation load's K33 states start.
+    k33_back: Option<usize>,
+}
+
+impl SpeedTerms {
+    /// The speed terms of `model` at its speed, reading the K33 states of `radiation` (the load
+    /// just before this one).
+    pub fn new(model: &MotionModel, radiation: &Radiation) -> SpeedTerms {
+        let pitch_k33 = if model.speed_ms > 0.0 {
+            model.k33().map(|f| {
+                let mut s = Filter::flat(f, 0);
+                s.col = 2;
+                s
+            })
+        } else {
+            None
+        };
+        SpeedTerms {
+            speed_ms: model.speed_ms,
+            a33_inf: model.added_mass_inf[(0, 0)],
+            pitch_k33,
+            k33_back: radiation.k33_offset.map(|o| radiation.n_states - o),
+        }
+    }
+}
+
+impl Load for SpeedTerms {
+    #[inline(always)]
+    fn n_states(&self) -> usize {
+        self.pitch_k33.as_ref().map_or(0, |f| f.n)
+    }
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
+        let Some(sp) = &self.pitch_k33 else {
+            return;
+        };
+        let y = stage.y;
+        let (u, a33) = (self.speed_ms, self.a33_inf);
+        // K33 driven by the pitch velocity: its C·A⁻¹ output is K33∗θ.
+        sp.derivative(y, slot.state, stage.q_dot(2), dy);
+        force[0] -= u * sp.output_ainv(y, slot.state) + u * a33 * stage.q_dot(2);
+        if let Some(back) = self.k33_back {
+            force[2] += u * sp.output_ainv(y, slot.state - back);
+        }
+        force[2] += u * a33 * stage.q_dot(0) + u * u * a33 * stage.q(2);
+    }
+}
+
+/// Viscous roll damping B1·φ̇ + B2·φ̇·|φ̇| (Sec 1 [3.2.5]), the wave part being in K44 already
+/// (not counted twice, App 2 [3.3.3]).
+#[derive(Debug, Clone, Copy)]
+pub struct ViscousRoll(pub LinearQuadratic);
+
+impl Load for ViscousRoll {
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        force[1] -= self.0.moment(stage.q_dot(1));
+    }
+}
+
+/// The ship's loads of [`MotionModel`], summed in this order.
+#[derive(Debug, Clone)]
+pub struct ShipLoads<'a> {
+    /// Froude-Krylov + hydrostatics.
+    pub restoring: Restoring<'a>,
+    /// Linear diffraction.
+    pub diffraction: Diffraction,
+    /// Radiation memory and A∞.
+    pub radiation: Radiation,
+    /// Speed terms (read the radiation's K33 states: right after it).
+    pub speed: SpeedTerms,
+    /// Viscous roll damping.
+    pub viscous: ViscousRoll,
+}
+
+impl<'a> ShipLoads<'a> {
+    /// The loads of `model` with the restoring sections `restoring` of `hull`, the decay
+    /// correction taken at the calm-water equilibrium `equilibrium_pose`.
+    pub fn new(
+        model: &MotionModel,
+        restoring: &'a SectionRestoring,
+        hull: &Hull,
+        equilibrium_pose: &Pose,
+    ) -> ShipLoads<'a> {
+        let radiation = Radiation::new(model);
+        let speed = SpeedTerms::new(model, &radiation);
+        ShipLoads {
+            restoring: Restoring::new(model, restoring, hull, equilibrium_pose),
+            diffraction: Diffraction,
+            radiation,
+            speed,
+            viscous: ViscousRoll(model.roll_damping),
+        }
+    }
+}
+
+impl Load for ShipLoads<'_> {
+    #[inline(always)]
+    fn n_states(&self) -> usize {
+        self.radiation.n_states() + self.speed.n_states()
+    }
+    fn add_mass(&self, slot: Slot, mass: &mut DMatrix<f64>) {
+        self.radiation.add_mass(slot, mass);
+    }
+    fn fastest_rate(&self) -> f64 {
+        self.radiation.fastest_rate()
+    }
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
+        // No own states before the radiation's: restoring and diffraction share its slot.
+        self.restoring.eval(stage, slot, dy, force);
+        self.diffraction.eval(stage, slot, dy, force);
+        self.radiation.eval(stage, slot, dy, force);
+        self.speed
+            .eval(stage, slot.after(&self.radiation), dy, force);
+        self.viscous.eval(stage, slot, dy, force);
+    }
+}
