@@ -107,8 +107,14 @@ fn app3_ship_particulars_and_verdict() {
         .unwrap();
     // The App 3 condition: T 12.0 m, GMC 2.75 m.
     assert!((app3.draft_mid_m - 12.0).abs() < 1e-9 && (app3.gm_m - 2.75).abs() < 1e-9);
-    // Tθ = 2.3π·kr/√(g·GM) = 25.1 s with kr 18.04 m.
-    let t = paroll::rules::criterion::nr625_roll_period_s(app3.kxx_m, app3.gm_m);
+    // App 3's Tθ = 25.1 s is given (it sets the model's kxx) and is the criterion's Tθ; the
+    // NR625 formula Tθ = 2.3π·kr/√(g·GM) would need kr = 18.04 m for it.
+    assert_eq!(app3.roll_period_s, Some(25.1));
+    assert_eq!(
+        paroll::rules::criterion::roll_criterion(&ship, app3).roll_period_s,
+        25.1
+    );
+    let t = paroll::rules::criterion::nr625_roll_period_s(18.04, app3.gm_m);
     assert!((t - 25.1).abs() < 0.01, "{t}");
     let lc = loading::loading_conditions(&ship, &booklet, loading::DF_MAX).unwrap();
     let mut all = booklet.clone();

@@ -7,6 +7,7 @@ use clap::Args;
 use paroll::plots::{self, rule_figures};
 use paroll::rules::{criterion, loading, preliminary};
 use paroll::ship::Ship;
+use paroll::timedomain::model::{self, ModelOptions};
 use std::path::PathBuf;
 
 /// Arguments of `paroll check`.
@@ -36,6 +37,20 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
         .iter()
         .map(|c| criterion::roll_criterion(&ship, c))
         .collect();
+    // The booklet's roll period Tθ against the time-domain model's (its kxx calibrated to Tθ
+    // when kxx is not given).
+    let roll_inertia = booklet
+        .iter()
+        .filter(|c| c.roll_period_s.is_some())
+        .map(|c| {
+            let strips = paroll::hydrodynamics::strip::StripModel::for_condition(
+                &ship,
+                c,
+                ModelOptions::default().strips,
+            )?;
+            Ok((c.name.clone(), model::roll_inertia(&strips, c)?))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let p = ship.particulars();
     let mut figures = Vec::new();
     if let Some(dir) = &args.plot {
@@ -97,6 +112,10 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
         "gm_steps": lc.steps,
         "preliminary_check": check,
         "criterion": crit,
+        "roll_inertia": roll_inertia
+            .iter()
+            .map(|(name, ri)| serde_json::json!({ "condition": name, "model": ri }))
+            .collect::<Vec<_>>(),
         "figures": figures,
     });
     out.emit(&doc, || {
@@ -156,6 +175,27 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
                 "  {:<34} θPR {:.2}°  γPR {}  limit {:.2}°  ({}; NR625 θ = {:.2}°)",
                 c.name, k.theta_pr_deg, k.gamma_pr, k.limit_deg, k.source, k.theta_nr625_deg
             );
+        }
+        if !roll_inertia.is_empty() {
+            println!();
+            println!("Roll period of the booklet and of the time-domain model:");
+        }
+        for (name, ri) in &roll_inertia {
+            println!(
+                "  {:<34} Tθ {:.2} s  model {:.2} s with kxx {:.3} m ({})",
+                name,
+                ri.booklet_roll_period_s.unwrap_or(f64::NAN),
+                ri.model_roll_period_s,
+                ri.kxx_m,
+                if ri.source == model::KxxSource::RollPeriod {
+                    "calibrated to Tθ"
+                } else {
+                    "given"
+                }
+            );
+            if let Some(w) = &ri.warning {
+                println!("  warning: {w}");
+            }
         }
         for f in &figures {
             println!("wrote {}", f.display());

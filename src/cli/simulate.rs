@@ -100,6 +100,8 @@ struct Summary {
     /// calm-water decay).
     ramp_s: f64,
     natural_roll_period_s: f64,
+    /// The model's dry kxx and where it comes from (given, default, or the booklet's Tθ).
+    roll_inertia: paroll::timedomain::model::RollInertia,
     /// How the run ended: "completed", or "capsized" (heel beyond the capsize heel; the roll
     /// statistics are then not results and are left out).
     status: &'static str,
@@ -261,6 +263,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
         dt_s: args.dt_s,
         ramp_s: rec.ramp_s,
         natural_roll_period_s: 2.0 * std::f64::consts::PI / model.natural_roll_rad_s,
+        roll_inertia: model.roll_inertia.clone(),
         status: if capsized { "capsized" } else { "completed" },
         max_roll_deg: (!capsized).then(|| amax(&rec.roll_rad).to_degrees()),
         rms_roll_deg: (!capsized).then(|| rms.to_degrees()),
@@ -297,6 +300,19 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
         println!(
             "  natural roll period {:.2} s; record {} s at Δt {} s, t = 0 at the end of a {} s ramp",
             summary.natural_roll_period_s, args.duration_s, args.dt_s, summary.ramp_s
+        );
+        let ri = &summary.roll_inertia;
+        println!(
+            "  kxx {:.3} m ({}){}",
+            ri.kxx_m,
+            match ri.source {
+                paroll::timedomain::model::KxxSource::Given => "given",
+                paroll::timedomain::model::KxxSource::Default => "default 0.4125·B",
+                paroll::timedomain::model::KxxSource::RollPeriod => "from the booklet's Tθ",
+            },
+            ri.booklet_roll_period_s
+                .map(|t| format!(", booklet Tθ {t:.2} s"))
+                .unwrap_or_default()
         );
         match (
             summary.capsized_at_s,

@@ -81,8 +81,9 @@ pub fn roll_criterion(ship: &Ship, condition: &Condition) -> RollCriterion {
     let c = &ship.file.criterion;
     let p = ship.particulars();
     let gamma = c.gamma_pr.unwrap_or(GAMMA_PR);
-    let tp = c
+    let tp = condition
         .roll_period_s
+        .or(c.roll_period_s)
         .unwrap_or_else(|| nr625_roll_period_s(condition.kxx_m, condition.gm_m));
     let theta = nr625_roll_amplitude_deg(p.breadth_m, tp, ship.file.bilge_keels.is_some());
     let (theta_pr, source) = if let Some(t) = c.theta_pr_deg {

@@ -59,8 +59,14 @@ pub struct Condition {
     pub km_m: f64,
     /// Corrected metacentric height GMC = KM − KGcorr, m.
     pub gm_m: f64,
-    /// Roll radius of gyration, m.
+    /// Roll radius of gyration (dry, about G), m: the booklet's, or the Sec 1 [2.1.2] 0.4125·B
+    /// when not given (which the time-domain model replaces by the kxx of `roll_period_s`
+    /// when that is given, `timedomain::model::roll_inertia`).
     pub kxx_m: f64,
+    /// Whether `kxx_m` was given (`loading[].kxx_m`).
+    pub kxx_given: bool,
+    /// The booklet's natural roll period Tθ, s, when given (`loading[].roll_period_s`).
+    pub roll_period_s: Option<f64>,
     /// Pitch radius of gyration, m.
     pub kyy_m: f64,
     /// Yaw radius of gyration, m.
@@ -110,6 +116,8 @@ impl Condition {
             km_m: h.kmt_m,
             gm_m,
             kxx_m,
+            kxx_given: true,
+            roll_period_s: None,
             kyy_m,
             kzz_m,
             pose,
@@ -296,7 +304,9 @@ pub fn resolve(ship: &Ship, spec: &LoadingSpec) -> Result<Condition, ShipError> 
         }
     }
     let kxx = spec.kxx_m.unwrap_or_else(|| {
-        warn!(condition = %spec.name, "kxx_m not given; using 0.4125·B (Sec 1 [2.1.2])");
+        if spec.roll_period_s.is_none() {
+            warn!(condition = %spec.name, "kxx_m not given; using 0.4125·B (Sec 1 [2.1.2])");
+        }
         0.4125 * p.breadth_m
     });
     let kyy = spec.kyy_m.unwrap_or_else(|| {
@@ -318,6 +328,8 @@ pub fn resolve(ship: &Ship, spec: &LoadingSpec) -> Result<Condition, ShipError> 
         km_m: h.kmt_m,
         gm_m: gm,
         kxx_m: kxx,
+        kxx_given: spec.kxx_m.is_some(),
+        roll_period_s: spec.roll_period_s,
         kyy_m: kyy,
         kzz_m: spec.kzz_m.unwrap_or(kyy),
         pose,

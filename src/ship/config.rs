@@ -480,9 +480,18 @@ pub struct LoadingSpec {
     /// Corrected metacentric height GMC, m.
     #[serde(default)]
     pub gm_m: Option<f64>,
-    /// Roll radius of gyration kxx, m (default 0.4125·B, the value behind Sec 1 [2.1.2]).
+    /// Roll radius of gyration kxx (dry, about G), m. Default: from `roll_period_s` when that is
+    /// given (the time-domain model's kxx, `timedomain::model::roll_inertia`), else 0.4125·B,
+    /// the value behind Sec 1 [2.1.2].
     #[serde(default)]
     pub kxx_m: Option<f64>,
+    /// Natural roll period Tθ of this condition from the stability booklet, s. Used by the
+    /// NR625 formulae of θPR (Sec 1 [4.1]) and, without `kxx_m`, to set the model's kxx: the
+    /// dry kxx whose undamped linear roll, with the added inertia at that frequency, has this
+    /// period. With `kxx_m` too, kxx wins for the model and a difference of the model's period
+    /// from Tθ beyond 2 % is warned about.
+    #[serde(default)]
+    pub roll_period_s: Option<f64>,
     /// Pitch radius of gyration kyy, m (default 0.25·Lpp).
     #[serde(default)]
     pub kyy_m: Option<f64>,

@@ -460,6 +460,7 @@ fn check_condition_keys(
         ("vcg_m", c.vcg_m),
         ("gm_m", c.gm_m),
         ("kxx_m", c.kxx_m),
+        ("roll_period_s", c.roll_period_s),
         ("kyy_m", c.kyy_m),
         ("kzz_m", c.kzz_m),
     ] {

@@ -51,6 +51,138 @@ pub enum RollDampingChoice {
     Given(LinearQuadratic),
 }
 
+/// Where the model's roll radius of gyration comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum KxxSource {
+    /// `kxx_m` of the loading condition.
+    Given,
+    /// Neither `kxx_m` nor `roll_period_s`: the 0.4125·B of Sec 1 [2.1.2].
+    Default,
+    /// Calibrated so that the model's natural roll period is the booklet's `roll_period_s`.
+    RollPeriod,
+}
+
+/// The dry roll inertia of the model and the natural roll period it gives.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct RollInertia {
+    /// Dry roll radius of gyration about G used by the model, m.
+    pub kxx_m: f64,
+    /// Where `kxx_m` comes from.
+    pub source: KxxSource,
+    /// The model's undamped linear natural roll period with the added inertia A44(ωφ) of the
+    /// strips (`rao::natural_frequencies`), s.
+    pub model_roll_period_s: f64,
+    /// The booklet's natural roll period Tθ, s, when the condition gives it.
+    pub booklet_roll_period_s: Option<f64>,
+    /// A warning when kxx and Tθ are both given and disagree by more than 2 %.
+    pub warning: Option<String>,
+}
+
+/// Relative difference between the model period of a given kxx and a given Tθ beyond which
+/// the model warns (both given: kxx wins).
+pub const ROLL_PERIOD_MISMATCH: f64 = 0.02;
+
+/// The dry roll inertia of `cond` for the model with the strips `strips`.
+///
+/// With `kxx_m` given (or neither `kxx_m` nor `roll_period_s`: the Sec 1 [2.1.2] default) the
+/// condition's kxx is kept and its natural period reported; with `roll_period_s` and no
+/// `kxx_m`, kxx is the one for which the undamped linear roll of the model,
+/// ω²·(m·kxx² + A44(ω)) = C44 (`rao::natural_frequencies`, the added inertia of the strips at
+/// the natural frequency), has the period Tθ: the root for uncoupled roll is
+/// kxx = √((C44/ω² − A44(ω))/m) at ω = 2π/Tθ, refined by the secant method on the model's
+/// period to 10⁻⁴·Tθ. A Tθ that even kxx → 0 does not reach (C44/ω² ≤ A44(ω): shorter than
+/// the period of the added inertia alone) is refused, naming the condition.
+pub fn roll_inertia(strips: &StripModel, cond: &Condition) -> Result<RollInertia, TimeDomainError> {
+    let mp = MassProperties::of_condition(cond);
+    let wp = Waterplane::of_strips(strips);
+    let period_of = |kxx: f64| -> Result<f64, TimeDomainError> {
+        let mut m = mp;
+        m.radii_m[0] = kxx;
+        let w = rao::natural_frequencies(strips, &m, &wp)?.roll_rad_s;
+        Ok(2.0 * std::f64::consts::PI / w)
+    };
+    let target = match (cond.kxx_given, cond.roll_period_s) {
+        (false, Some(t)) => t,
+        (given, booklet) => {
+            let model_t = period_of(cond.kxx_m)?;
+            let warning = booklet
+                .filter(|t| (model_t / t - 1.0).abs() > ROLL_PERIOD_MISMATCH)
+                .map(|t| {
+                    format!(
+                        "loading condition {:?}: the model's natural roll period with the given \
+                         kxx {:.3} m is {model_t:.2} s, the booklet's Tθ {t:.2} s ({:+.1} %); the \
+                         model uses kxx",
+                        cond.name,
+                        cond.kxx_m,
+                        100.0 * (model_t / t - 1.0)
+                    )
+                });
+            return Ok(RollInertia {
+                kxx_m: cond.kxx_m,
+                source: if given {
+                    KxxSource::Given
+                } else {
+                    KxxSource::Default
+                },
+                model_roll_period_s: model_t,
+                booklet_roll_period_s: booklet,
+                warning,
+            });
+        }
+    };
+    let refuse = |why: String| {
+        TimeDomainError::Input(format!(
+            "loading condition {:?}: roll_period_s = {target} s {why}",
+            cond.name
+        ))
+    };
+    if !(target.is_finite() && target > 0.0) {
+        return Err(refuse("must be a positive number of seconds".into()));
+    }
+    let w = 2.0 * std::f64::consts::PI / target;
+    let c44 = rao::restoring_from(&wp, &mp, &[Dof::Roll])[(0, 0)];
+    let (a, _) = strips.radiation_for_natural(w, &[Dof::Roll])?;
+    let dry = c44 / (w * w) - a[(0, 0)];
+    if !(c44 > 0.0 && dry > 0.0) {
+        let t_min = period_of(0.0)?;
+        return Err(refuse(format!(
+            "cannot be reached by any positive kxx: the roll added inertia alone (kxx → 0) gives \
+             {t_min:.2} s with GMC {:.3} m",
+            cond.gm_m
+        )));
+    }
+    // Secant on T(kxx) − Tθ from the uncoupled root and a point 1 % off it.
+    let mut k1 = (dry / mp.mass_kg).sqrt();
+    let mut t1 = period_of(k1)?;
+    let mut k0 = 1.01 * k1;
+    let mut t0 = period_of(k0)?;
+    for _ in 0..20 {
+        if (t1 - target).abs() <= 1e-4 * target || t1 == t0 {
+            break;
+        }
+        let k2 = k1 - (t1 - target) * (k1 - k0) / (t1 - t0);
+        if k2.is_nan() || k2 <= 0.0 {
+            break;
+        }
+        (k0, t0) = (k1, t1);
+        k1 = k2;
+        t1 = period_of(k1)?;
+    }
+    if (t1 - target).abs() > 1e-3 * target {
+        return Err(refuse(format!(
+            "was not reached: kxx {k1:.3} m gives {t1:.3} s"
+        )));
+    }
+    Ok(RollInertia {
+        kxx_m: k1,
+        source: KxxSource::RollPeriod,
+        model_roll_period_s: t1,
+        booklet_roll_period_s: Some(target),
+        warning: None,
+    })
+}
+
 /// Options of the model build.
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct ModelOptions {
@@ -104,6 +236,8 @@ pub struct MotionModel {
     pub mass_kg: f64,
     /// Roll and pitch moments of inertia about G, kg·m².
     pub inertia_kg_m2: [f64; 2],
+    /// The dry roll inertia used (given kxx, or calibrated to the booklet's roll period).
+    pub roll_inertia: RollInertia,
     /// Centre of gravity (body frame), m.
     pub cog_m: [f64; 3],
     /// Infinite-frequency added mass over [`DOFS`] about G.
@@ -157,6 +291,12 @@ impl MotionModel {
             )));
         }
         let strips = StripModel::for_condition(ship, cond, opts.strips)?;
+        let roll_inertia = roll_inertia(&strips, cond)?;
+        let calibrated = Condition {
+            kxx_m: roll_inertia.kxx_m,
+            ..cond.clone()
+        };
+        let cond = &calibrated;
         let mp = MassProperties::of_condition(cond);
         let wp = Waterplane::of_strips(&strips);
         let (lo, hi, n) = opts.radiation_omegas;
@@ -205,7 +345,7 @@ impl MotionModel {
             "memory functions and state-space fits: {:.2} s",
             t.elapsed().as_secs_f64()
         );
-        let mut warnings = Vec::new();
+        let mut warnings: Vec<String> = roll_inertia.warning.iter().cloned().collect();
         for d in &ship.file.anti_rolling {
             // Sec 1 [3.2.6]: only the device's GM loss (in the condition's KG) is modelled.
             warnings.push(format!(
@@ -257,6 +397,7 @@ impl MotionModel {
         let mut model = MotionModel {
             mass_kg: mass,
             inertia_kg_m2: inertia,
+            roll_inertia,
             cog_m: cond.cog_m(),
             added_mass_inf: a_inf,
             mass_inv,
@@ -307,6 +448,11 @@ impl MotionModel {
                 "speed must be 0–30 m/s, got {speed_ms}"
             )));
         }
+        // The condition with the model's kxx (calibrated to the roll period when so asked).
+        let cond = &Condition {
+            kxx_m: self.roll_inertia.kxx_m,
+            ..cond.clone()
+        };
         let strips = &self.strips;
         let nat = self.natural;
         let warnings = &mut self.warnings;
