@@ -4,6 +4,7 @@
 
 pub mod polar;
 pub mod rule_figures;
+pub mod terminal;
 
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
