@@ -20,6 +20,8 @@ pub mod db;
 pub mod decay_fit;
 #[cfg(feature = "onboard")]
 pub mod demo;
+#[cfg(feature = "onboard")]
+pub mod guidance;
 pub mod gz;
 pub mod hull;
 pub mod hydrostatics;
@@ -185,6 +187,10 @@ pub enum Command {
     /// loading and forecast in; guidance and bridge alerts out over MQTT.
     #[cfg(feature = "onboard")]
     Daemon(daemon::DaemonArgs),
+    /// The master's view of the onboard guidance (Sec 1 [4.3.1], [4.3.4]): the daemon's status
+    /// live in the terminal (--once: as text), or from a roll database alone (--db).
+    #[cfg(feature = "onboard")]
+    Guidance(guidance::GuidanceArgs),
 }
 
 fn init_logging(verbose: u8) {
@@ -234,6 +240,8 @@ pub fn main() -> ExitCode {
         Command::Query(a) => db::run_query(a, &out),
         #[cfg(feature = "onboard")]
         Command::Daemon(a) => daemon::run(a, &out),
+        #[cfg(feature = "onboard")]
+        Command::Guidance(a) => guidance::run(a, &out),
         Command::Damping(a) => damping::run(a, &out),
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),
