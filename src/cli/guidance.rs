@@ -437,6 +437,10 @@ fn margins_section(g: &Guidance) -> Section {
 fn alternatives_section(g: &Guidance) -> Section {
     let a = &g.alternatives;
     let speed = match &a.speed {
+        Some(s) if s.change_kn.abs() < 0.05 => format!(
+            "speed: the present speed is allowed with its clearance, θsh {}",
+            opt_deg(s.theta_sh_deg)
+        ),
         Some(s) => format!(
             "speed {:.1} kn ({:+.1} kn) at this course, θsh {}",
             s.speed_kn,
@@ -446,6 +450,9 @@ fn alternatives_section(g: &Guidance) -> Section {
         None => "speed: none allowed at this course".into(),
     };
     let course = |c: &Option<guidance::CourseAlternative>, side: &str| match c {
+        Some(c) if c.change_deg < 0.5 => {
+            format!("to {side}: the present course is allowed with its clearance")
+        }
         Some(c) => format!(
             "to {side}: course {} T ({:.0}° to {side}), β {:.0}°, θsh {}",
             deg3(c.course_true_deg),
