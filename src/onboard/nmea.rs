@@ -367,6 +367,24 @@ pub struct ParseOptions {
     pub variation_deg: Option<f64>,
 }
 
+impl ParseOptions {
+    /// Checks the speed limit ((0, 100] kn) and the variation ([-180, 180]°).
+    pub fn validate(&self) -> Result<(), PolicyError> {
+        if !(self.max_speed_kn.is_finite() && self.max_speed_kn > 0.0 && self.max_speed_kn <= 100.0)
+        {
+            return Err(PolicyError::MaxSpeed {
+                value: self.max_speed_kn,
+            });
+        }
+        if let Some(v) = self.variation_deg
+            && !MAGNETIC_CORRECTION_DEG.contains(v.abs())
+        {
+            return Err(PolicyError::Variation { value: v });
+        }
+        Ok(())
+    }
+}
+
 impl Default for ParseOptions {
     fn default() -> Self {
         Self {
@@ -976,9 +994,21 @@ const STALE_AFTER_S: Range = Range {
     max_inclusive: true,
 };
 
-/// A [`NavPolicy`] that cannot be used.
+/// A [`NavPolicy`] or [`ParseOptions`] that cannot be used.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum PolicyError {
+    /// `max_speed_kn` outside (0, 100] kn.
+    #[error("max_speed_kn = {value} must be in (0, 100] kn")]
+    MaxSpeed {
+        /// The value given, knots.
+        value: f64,
+    },
+    /// `variation_deg` outside [-180, 180]°.
+    #[error("variation_deg = {value} must be in [-180, 180]° (east positive)")]
+    Variation {
+        /// The value given, degrees.
+        value: f64,
+    },
     /// `stale_after_s` outside (0, 3600] s.
     #[error("stale_after_s = {value} must be in {}", STALE_AFTER_S.interval())]
     StaleAfter {
@@ -1298,5 +1328,16 @@ mod tests {
             ..NavPolicy::default()
         };
         assert_eq!(p.validate(), Err(PolicyError::DuplicateSource("HDT")));
+        assert!(ParseOptions::default().validate().is_ok());
+        let o = ParseOptions {
+            max_speed_kn: f64::NAN,
+            variation_deg: None,
+        };
+        assert!(o.validate().is_err());
+        let o = ParseOptions {
+            max_speed_kn: 60.0,
+            variation_deg: Some(-190.0),
+        };
+        assert_eq!(o.validate(), Err(PolicyError::Variation { value: -190.0 }));
     }
 }

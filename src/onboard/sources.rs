@@ -154,6 +154,10 @@ impl NmeaSource {
     /// Checks the values that cannot work, naming the key and the bound that holds.
     pub fn validate(&self) -> Result<(), String> {
         match self {
+            Self::Udp {
+                bind: SocketAddr::V6(_),
+                multicast: Some(_),
+            } => Err("multicast needs an IPv4 bind address (e.g. \"0.0.0.0:10110\")".into()),
             Self::Udp { .. } | Self::TcpClient { .. } => Ok(()),
             Self::TcpServer { max_clients, .. } => {
                 if (1..=1024).contains(max_clients) {
@@ -338,8 +342,8 @@ async fn deliver(
 ///
 /// Network and serial errors are logged and retried with the backoff; a configuration that
 /// cannot work and an unreadable recording end the source with an error. A file source without
-/// `loop_replay` returns at the end of the recording, and every source returns when the
-/// receiver of `tx` is dropped.
+/// `loop_replay` returns at the end of the recording, and every source returns when it finds
+/// the receiver of `tx` dropped (on its next line).
 pub async fn run_source(
     src: NmeaSource,
     name: String,
