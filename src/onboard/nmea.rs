@@ -600,8 +600,7 @@ pub fn parse_line_with(line: &[u8], options: &ParseOptions) -> Result<NavReading
             let sensor = number(fields[0], "HDG sensor heading")?;
             let deviation = signed_correction(fields[1], fields[2], "HDG deviation")?;
             let variation = signed_correction(fields[3], fields[4], "HDG variation")?;
-            if let Some(s) = sensor {
-                check(s, "HDG sensor heading", ANGLE_DEG)?;
+            if let Some(s) = angle(sensor, "HDG sensor heading")? {
                 let variation = match variation.or(options.variation_deg) {
                     Some(v) => check(
                         v.abs(),
@@ -1248,6 +1247,13 @@ mod tests {
             .heading
             .expect("heading");
         assert!((h.heading_deg - 5.0).abs() < 1e-9);
+        // 360 exactly is north, as for HDT.
+        let line = with_checksum("HCHDG,360.0,,,1.0,E");
+        let h = parse_line(line.as_bytes())
+            .expect("HDG")
+            .heading
+            .expect("heading");
+        assert!((h.heading_deg - 1.0).abs() < 1e-9);
         // Across north the other way: 3 - 5 W = 358.
         let line = with_checksum("HCHDG,3.0,,,5.0,W");
         let h = parse_line(line.as_bytes())
