@@ -184,12 +184,21 @@ fn once_against_the_demo_daemon() {
             .spawn()
             .expect("start the daemon"),
     );
-    let out = paroll()
-        .args(["guidance", "--once", "--port", &port.to_string()])
-        .args(["--timeout-s", "15"])
-        .output()
-        .expect("run guidance");
-    let stdout = text(&out.stdout);
+    // The first status may precede the demo's sea state (retained, delivered just after the
+    // daemon subscribes): ask again until the status has it.
+    let t0 = std::time::Instant::now();
+    let (out, stdout) = loop {
+        let out = paroll()
+            .args(["guidance", "--once", "--port", &port.to_string()])
+            .args(["--timeout-s", "15"])
+            .output()
+            .expect("run guidance");
+        let stdout = text(&out.stdout);
+        if stdout.contains("sea state Hs ") || t0.elapsed().as_secs() > 15 {
+            break (out, stdout);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(300));
+    };
     assert!(out.status.success(), "{}", text(&out.stderr));
     assert!(stdout.contains("NR 667 App 3 sample ship"), "{stdout}");
     assert!(stdout.contains("Verdict:"), "{stdout}");
