@@ -439,3 +439,160 @@ interval_s = 0.5
     })
     .await;
 }
+
+fn openssl(dir: &Path, args: &[&str]) {
+    let ok = std::process::Command::new("openssl")
+        .current_dir(dir)
+        .args(args)
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .status()
+        .expect("openssl");
+    assert!(ok.success(), "openssl {args:?}");
+}
+
+/// TLS to the broker (rustls, ring): a test CA signs mosquitto's certificate for 127.0.0.1; a
+/// client trusting that CA receives the daemon's status, one trusting another CA never connects.
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn daemon_over_tls() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let d = dir.path();
+    for ca in ["ca", "other"] {
+        openssl(
+            d,
+            &[
+                "req",
+                "-x509",
+                "-newkey",
+                "rsa:2048",
+                "-nodes",
+                "-keyout",
+                &format!("{ca}.key"),
+                "-out",
+                &format!("{ca}.crt"),
+                "-days",
+                "2",
+                "-subj",
+                &format!("/CN=paroll test {ca}"),
+            ],
+        );
+    }
+    openssl(
+        d,
+        &[
+            "req",
+            "-newkey",
+            "rsa:2048",
+            "-nodes",
+            "-keyout",
+            "broker.key",
+            "-out",
+            "broker.csr",
+            "-subj",
+            "/CN=127.0.0.1",
+        ],
+    );
+    std::fs::write(d.join("ext.cnf"), "subjectAltName=IP:127.0.0.1\n").expect("ext");
+    openssl(
+        d,
+        &[
+            "x509",
+            "-req",
+            "-in",
+            "broker.csr",
+            "-CA",
+            "ca.crt",
+            "-CAkey",
+            "ca.key",
+            "-CAcreateserial",
+            "-out",
+            "broker.crt",
+            "-days",
+            "2",
+            "-extfile",
+            "ext.cnf",
+        ],
+    );
+    // mosquitto started as root reads its key after dropping to its own user: make the test
+    // files readable to it.
+    {
+        use std::os::unix::fs::PermissionsExt;
+        let _ = std::fs::set_permissions(d, std::fs::Permissions::from_mode(0o755));
+        for f in ["ca.crt", "broker.crt", "broker.key"] {
+            let _ = std::fs::set_permissions(d.join(f), std::fs::Permissions::from_mode(0o644));
+        }
+    }
+    let port = free_port();
+    let conf = d.join("tls.conf");
+    std::fs::write(
+        &conf,
+        format!(
+            "listener {port} 127.0.0.1\nallow_anonymous true\ncafile {0}/ca.crt\ncertfile {0}/broker.crt\nkeyfile {0}/broker.key\npersistence false\n",
+            d.display()
+        ),
+    )
+    .expect("conf");
+    let _broker = Broker::with_conf(conf, port);
+    let db = d.join("test.prdb");
+    guidance_common::write_test_db(&db);
+    let cfg = DaemonConfig::from_toml(
+        &format!(
+            "[database]\npath = \"{}\"\n[mqtt]\nport = {port}\n[mqtt.tls]\nca_file = \"{}/ca.crt\"\n[status]\ninterval_s = 0.2\n",
+            db.display(),
+            d.display()
+        ),
+        Path::new("tls.toml"),
+    )
+    .expect("config");
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let (_r, reload_rx) = mpsc::channel(1);
+    let daemon = tokio::spawn(daemon::run(
+        cfg,
+        Control {
+            shutdown: stop_rx,
+            reload: reload_rx,
+        },
+    ));
+    let watcher = |ca: &str| {
+        let cfg = MqttConfig {
+            port,
+            tls: Some(paroll::onboard::config::TlsConfig {
+                ca_file: d.join(ca),
+                client_cert: None,
+                client_key: None,
+            }),
+            ..MqttConfig::default()
+        };
+        let (c, ev) = mqtt::connect(&cfg, &format!("watch-{ca}"), None).expect("tls options");
+        let (tx, mut rx) = mpsc::channel(64);
+        tokio::spawn(mqtt::drive(ev, tx));
+        let got: Arc<Mutex<usize>> = Arc::default();
+        let g = got.clone();
+        tokio::spawn(async move {
+            while let Some(e) = rx.recv().await {
+                match e {
+                    MqttEvent::Connected => {
+                        let _ = c.subscribe("paroll/status", QoS::AtLeastOnce).await;
+                    }
+                    MqttEvent::Message { .. } => *g.lock().expect("n") += 1,
+                    MqttEvent::Disconnected(_) => {}
+                }
+            }
+        });
+        got
+    };
+    let trusted = watcher("ca.crt");
+    let untrusted = watcher("other.crt");
+    wait_until("a status over TLS", 15.0, || {
+        *trusted.lock().expect("n") > 0
+    })
+    .await;
+    tokio::time::sleep(Duration::from_secs(1)).await;
+    assert_eq!(
+        *untrusted.lock().expect("n"),
+        0,
+        "a client trusting another CA got through"
+    );
+    stop_tx.send(true).expect("stop");
+    let _ = tokio::time::timeout(Duration::from_secs(10), daemon).await;
+}

@@ -77,6 +77,17 @@ impl Broker {
         b
     }
 
+    /// A broker from a configuration file of the caller's (TLS listener …) on `port`.
+    pub fn with_conf(conf: PathBuf, port: u16) -> Broker {
+        let mut b = Broker {
+            conf,
+            port,
+            child: None,
+        };
+        b.spawn();
+        b
+    }
+
     pub fn spawn(&mut self) {
         let child = Command::new(program("mosquitto"))
             .arg("-c")
