@@ -111,7 +111,6 @@ struct State {
     outlook: Option<Outlook>,
     status_signature: String,
     last_status: Option<Instant>,
-    connected: bool,
     /// Alerts changed outside [`State::evaluate`] (acknowledgements), to publish.
     pending_alerts: Vec<Alert>,
     /// The version of the database file last looked at (loaded or refused).
@@ -213,7 +212,6 @@ impl State {
             outlook: None,
             status_signature: String::new(),
             last_status: None,
-            connected: false,
             pending_alerts: Vec::new(),
             seen_id: None,
             cfg,
@@ -298,13 +296,12 @@ impl State {
         }
     }
 
-    fn sea_state_reason(&self, now: Instant, now_unix: f64) -> Result<(), String> {
+    fn sea_state_reason(&self, now_unix: f64) -> Result<(), String> {
         let max = self.cfg.inputs.sea_state_max_age_s;
         match &self.sea {
             None => Err("no sea state received".into()),
             Some((s, _, received_unix)) => {
                 let age = now_unix - s.valid_unix_s.unwrap_or(*received_unix);
-                let _ = now;
                 if age > max {
                     Err(format!("sea state is {:.0} s old (limit {max:.0} s)", age))
                 } else {
@@ -338,7 +335,7 @@ impl State {
         let speed_r: Result<(), String> = speed
             .map(|_| ())
             .ok_or_else(|| format!("no speed for {stale_s:.0} s"));
-        let sea_r = self.sea_state_reason(now, now_unix);
+        let sea_r = self.sea_state_reason(now_unix);
         let loading_r = self.loading_reason(now);
         let db_r: Result<(), String> = match (&self.db, &self.db_error) {
             (Some(_), _) => Ok(()),
@@ -796,7 +793,6 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
             },
             ev = mqtt_rx.recv() => match ev {
                 Some(MqttEvent::Connected) => {
-                    st.connected = true;
                     let t = &st.topics;
                     for topic in [&t.sea_state, &t.loading, &t.forecast, &t.ack] {
                         let _ = out.client.try_subscribe(topic.clone(), QoS::AtLeastOnce);
@@ -815,7 +811,7 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
                     }
                     force_status = true;
                 }
-                Some(MqttEvent::Disconnected(_)) => st.connected = false,
+                Some(MqttEvent::Disconnected(_)) => {}
                 Some(MqttEvent::Message { topic, payload }) => {
                     changed_input = st.mqtt_message(&topic, &payload, crate::utc::now_unix_s());
                 }
