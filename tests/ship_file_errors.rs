@@ -232,3 +232,73 @@ fn loading_condition_errors() {
         "{e}"
     );
 }
+
+/// `[hydrodynamics]` (given-coefficient time-domain hydrodynamics): the matrices apply only
+/// with `model = "given"`; every element finite; the added mass symmetric and positive
+/// semi-definite; the linear damping dissipative (ẋᵀ·B·ẋ ≥ 0, asymmetry allowed); the
+/// quadratic damping's diagonal ≥ 0 — each refused naming the key.
+#[test]
+fn given_hydrodynamics_errors() {
+    let base = ship_toml("breadth_m = 10.0", "format = \"offsets\"\nfile = \"o.csv\"");
+    let with = |h: &str| format!("{base}\n[hydrodynamics]\n{h}\n");
+    let files = [("o.csv", GOOD_OFFSETS)];
+    let good = "model = \"given\"\nadded_mass = [[2e6, 0, 1e6], [0, 3e7, 0], [1e6, 0, 4e8]]\n\
+                damping_linear = [[1e5, 0, 2e5], [0, 1e6, 0], [-1e5, 0, 1e7]]\n\
+                damping_quadratic = [[0, 0, 0], [0, 1e7, 0], [0, 0, 0]]\ndraft_m = 4.0";
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "o.csv", GOOD_OFFSETS);
+    let p = write(dir.path(), "ship.toml", &with(good));
+    let ship = Ship::load(&p).unwrap();
+    assert_eq!(ship.file.hydrodynamics.model.key(), "given");
+    for (h, key, what) in [
+        (
+            "added_mass = [[1, 0, 0], [0, 1, 0], [0, 0, 1]]",
+            "hydrodynamics.added_mass",
+            "strip_theory",
+        ),
+        ("model = \"cfd\"", "model", "unknown variant"),
+        (
+            "model = \"given\"\nadded_mass = [[2e6, 0, 1e6], [0, 3e7, 0], [1.1e6, 0, 4e8]]",
+            "hydrodynamics.added_mass",
+            "symmetric",
+        ),
+        (
+            "model = \"given\"\nadded_mass = [[2e6, 0, 0], [0, -3e7, 0], [0, 0, 4e8]]",
+            "hydrodynamics.added_mass[1][1]",
+            "≥ 0",
+        ),
+        (
+            "model = \"given\"\nadded_mass = [[2e6, 0, 3e7], [0, 3e7, 0], [3e7, 0, 4e8]]",
+            "hydrodynamics.added_mass",
+            "positive semi-definite",
+        ),
+        (
+            "model = \"given\"\ndamping_linear = [[1e5, 0, 3e6], [0, 1e6, 0], [3e6, 0, 1e7]]",
+            "hydrodynamics.damping_linear",
+            "dissipate",
+        ),
+        (
+            "model = \"given\"\ndamping_linear = [[1e5, nan, 0], [0, 1e6, 0], [0, 0, 1e7]]",
+            "hydrodynamics.damping_linear[0][1]",
+            "number",
+        ),
+        (
+            "model = \"given\"\ndamping_quadratic = [[0, 0, 0], [0, 1e7, 0], [0, 0, -1]]",
+            "hydrodynamics.damping_quadratic[2][2]",
+            "≥ 0",
+        ),
+        (
+            "model = \"given\"\ndraft_m = 9.0",
+            "hydrodynamics.draft_m",
+            "deck",
+        ),
+        (
+            "model = \"given\"\nadded_mass = [[1, 0], [0, 1]]",
+            "added_mass",
+            "",
+        ),
+    ] {
+        let e = load_err(&with(h), &files);
+        assert!(e.contains(key) && e.contains(what), "{h}: {e}");
+    }
+}

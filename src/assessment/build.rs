@@ -26,6 +26,7 @@ use crate::database::{
 use crate::rules::criterion::roll_criterion;
 use crate::ship::Ship;
 use crate::timedomain::TimeDomainError;
+use crate::timedomain::model::HydrodynamicsReport;
 use crate::timedomain::restoring::SectionRestoring;
 use crate::timedomain::simulate::Simulator;
 use crate::waves::{Realization, WaveSpec};
@@ -163,6 +164,9 @@ pub fn header(req: &BuildRequest<'_>) -> Result<DbHeader, BuildError> {
         "conditions": g.config.conditions,
         "sea_states": g.config.sea_states,
         "spectrum": "Pierson-Moskowitz (Tz), cos^8 spreading, NR 667 Sec 1 [3.2.1]",
+        // Strip theory or the given coefficients of `[hydrodynamics]` (with them): a
+        // given-coefficient database says so in its header (and in `paroll db info`).
+        "hydrodynamics": HydrodynamicsReport::of(&req.ship.file.hydrodynamics),
     });
     Ok(DbHeader {
         format_version: FORMAT_VERSION,

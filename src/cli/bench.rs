@@ -131,6 +131,8 @@ struct BenchReport {
     stations: usize,
     wave_components: usize,
     dt_s: f64,
+    /// Which hydrodynamics the model uses (`[hydrodynamics]` of the ship file).
+    hydrodynamics: paroll::timedomain::model::HydrodynamicsReport,
     model_build_s: f64,
     restoring_load_us: f64,
     synthesis_s_per_hour: f64,
@@ -224,6 +226,7 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
         stations: args.stations,
         wave_components: real.components.len(),
         dt_s: args.dt_s,
+        hydrodynamics: prep.model(0).hydrodynamics.clone(),
         model_build_s: build_s,
         restoring_load_us: load_us,
         synthesis_s_per_hour: synth,
@@ -242,6 +245,7 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
     };
     out.emit(&report, || {
         println!("Benchmark — {} — {}", report.ship, report.condition);
+        println!("  hydrodynamics: {}", report.hydrodynamics.description);
         println!(
             "  model build (once per condition; other speeds reuse it): {:.2} s",
             report.model_build_s

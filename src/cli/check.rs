@@ -48,7 +48,7 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
                 c,
                 ModelOptions::default().strips,
             )?;
-            Ok((c.name.clone(), model::roll_inertia(&strips, c)?))
+            Ok((c.name.clone(), model::roll_inertia_of(&ship, &strips, c)?))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let p = ship.particulars();

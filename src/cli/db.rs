@@ -155,6 +155,10 @@ fn info(path: &Path, out: &Output) -> anyhow::Result<()> {
             "  ship: {} — {} (SHA-256 {})",
             h.ship.name, h.ship.file_name, h.ship.file_sha256
         );
+        match h.options.pointer("/hydrodynamics/description") {
+            Some(serde_json::Value::String(d)) => println!("  hydrodynamics: {d}"),
+            _ => println!("  hydrodynamics: strip theory (not recorded in this header)"),
+        }
         if let Some(sh) = &h.shard {
             println!("  shard {}/{} of a cluster build", sh.index + 1, sh.count);
         }

@@ -100,6 +100,8 @@ struct Summary {
     /// calm-water decay).
     ramp_s: f64,
     natural_roll_period_s: f64,
+    /// Which hydrodynamics the model uses (`[hydrodynamics]` of the ship file).
+    hydrodynamics: paroll::timedomain::model::HydrodynamicsReport,
     /// The model's dry kxx and where it comes from (given, default, or the booklet's Tθ).
     roll_inertia: paroll::timedomain::model::RollInertia,
     /// How the run ended: "completed", or "capsized" (heel beyond the capsize heel; the roll
@@ -263,6 +265,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
         dt_s: args.dt_s,
         ramp_s: rec.ramp_s,
         natural_roll_period_s: 2.0 * std::f64::consts::PI / model.natural_roll_rad_s,
+        hydrodynamics: model.hydrodynamics.clone(),
         roll_inertia: model.roll_inertia.clone(),
         status: if capsized { "capsized" } else { "completed" },
         max_roll_deg: (!capsized).then(|| amax(&rec.roll_rad).to_degrees()),
@@ -297,6 +300,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
             summary.ship, summary.condition, summary.gm_m, args.speed_kn, args.heading_deg
         );
         println!("  sea: {}", summary.sea);
+        println!("  hydrodynamics: {}", summary.hydrodynamics.description);
         println!(
             "  natural roll period {:.2} s; record {} s at Δt {} s, t = 0 at the end of a {} s ramp",
             summary.natural_roll_period_s, args.duration_s, args.dt_s, summary.ramp_s

@@ -34,6 +34,65 @@ pub struct ShipFile {
     /// Bands of the plausibility checks of the loading conditions (radii of gyration).
     #[serde(default)]
     pub plausibility: Plausibility,
+    /// Where the time-domain model's added mass and damping come from (default: strip theory).
+    #[serde(default)]
+    pub hydrodynamics: Hydrodynamics,
+}
+
+/// Which hydrodynamics the time-domain model uses (`[hydrodynamics] model`).
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum HydroModel {
+    /// Strip theory (the default): radiation memory functions with A∞ in the mass matrix,
+    /// linear diffraction, the STF speed terms and the viscous roll damping of `[roll_damping]`
+    /// (NR 667 Sec 1 [3.2.5]).
+    #[default]
+    StripTheory,
+    /// Constant added mass and linear + quadratic damping given in `[hydrodynamics]`: no memory
+    /// functions, no diffraction, no speed terms (quick studies, comparison with other codes).
+    Given,
+}
+
+impl HydroModel {
+    /// The key value (`"strip_theory"`, `"given"`), for reports.
+    pub fn key(self) -> &'static str {
+        match self {
+            HydroModel::StripTheory => "strip_theory",
+            HydroModel::Given => "given",
+        }
+    }
+}
+
+/// `[hydrodynamics]`: the hydrodynamics of the time-domain model. With `model = "given"` the
+/// three 3 × 3 matrices over (heave, roll, pitch) about G, in the model's body axes (x forward,
+/// y to port, z up; heave up, roll starboard down, pitch bow down), row = force or moment,
+/// column = motion, replace strip theory for every condition of the file; the Froude-Krylov
+/// and hydrostatic restoring on the instantaneous wetted hull (Sec 1 [3.1.2]) is the same.
+/// Units: heave-heave kg, N·s/m, N·s²/m²; heave-roll/pitch kg·m, N·s, N·s²; roll/pitch
+/// kg·m², N·m·s/rad, N·m·s²/rad². Absent matrices are zero.
+#[derive(Debug, Clone, Serialize, Deserialize, PartialEq, Default)]
+#[serde(deny_unknown_fields)]
+pub struct Hydrodynamics {
+    /// `"strip_theory"` (default) or `"given"`.
+    #[serde(default)]
+    pub model: HydroModel,
+    /// Constant added mass A (in the mass matrix, in place of strip theory's A∞).
+    #[serde(default)]
+    pub added_mass: Option<[[f64; 3]; 3]>,
+    /// Linear damping B_lin: force_i = −Σⱼ B_lin_ij·ẋⱼ.
+    #[serde(default)]
+    pub damping_linear: Option<[[f64; 3]; 3]>,
+    /// Quadratic damping B_quad, element-wise: force_i = −Σⱼ B_quad_ij·ẋⱼ·|ẋⱼ|.
+    #[serde(default)]
+    pub damping_quadratic: Option<[[f64; 3]; 3]>,
+    /// Mean draft the coefficients belong to, m (optional): the model warns for a condition
+    /// whose mean draft differs from it by more than
+    /// [`crate::timedomain::model::GIVEN_DRAFT_MISMATCH`].
+    #[serde(default)]
+    pub draft_m: Option<f64>,
+    /// Where the coefficients come from (free text, shown in reports).
+    #[serde(default)]
+    pub source: String,
 }
 
 /// Bands the loading conditions are checked against (`[plausibility]`): radii of gyration as

@@ -139,6 +139,7 @@ pub(super) fn check_file(f: &ShipFile, path: &str) -> Result<(), ShipError> {
         }
     }
     check_damping_keys(f, path)?;
+    check_hydrodynamics_keys(f, path)?;
     check_criterion_keys(f, path)?;
     for (i, c) in f.loading.iter().enumerate() {
         check_condition_keys(f, i, c, path)?;
@@ -367,6 +368,167 @@ fn check_damping_keys(f: &ShipFile, path: &str) -> Result<(), ShipError> {
             positive(path, &format!("{key}gm_m"), gm)?;
         }
         coeff(&key, r.b1_linear_nms, r.b2_quadratic_nms2)?;
+    }
+    Ok(())
+}
+
+/// Relative asymmetry of the given added mass tolerated, |A_ij − A_ji| ≤ this ×
+/// √(A_ii·A_jj) (dimensionally consistent across the mixed units of the matrix): 10⁻⁶, the
+/// rounding of a matrix printed with seven significant digits by another code.
+pub const SYMMETRY_TOLERANCE: f64 = 1e-6;
+
+/// Smallest eigenvalue tolerated of a matrix scaled to unit diagonal (D^−½·A·D^−½) in the
+/// positive semi-definite checks of `[hydrodynamics]`: −10⁻⁹ (rounding, not physics).
+pub const PSD_TOLERANCE: f64 = 1e-9;
+
+/// The smallest eigenvalue of the symmetric 3 × 3 `m` scaled to unit diagonal (rows with a
+/// zero diagonal left unscaled), or the first negative diagonal element (row index).
+fn scaled_min_eigenvalue(m: &[[f64; 3]; 3]) -> Result<f64, usize> {
+    if let Some(i) = (0..3).find(|&i| m[i][i] < 0.0) {
+        return Err(i);
+    }
+    let s: Vec<f64> = (0..3)
+        .map(|i| if m[i][i] > 0.0 { m[i][i].sqrt() } else { 1.0 })
+        .collect();
+    let scaled = nalgebra::Matrix3::from_fn(|i, j| 0.5 * (m[i][j] + m[j][i]) / (s[i] * s[j]));
+    Ok(scaled.symmetric_eigenvalues().min())
+}
+
+/// The DOF names of the rows and columns of the `[hydrodynamics]` matrices.
+const HYDRO_DOFS: [&str; 3] = ["heave", "roll", "pitch"];
+
+/// `[hydrodynamics]`: the matrices only with `model = "given"`; every element finite; the
+/// added mass symmetric (the fluid's kinetic energy is the quadratic form ½·ẋᵀ·A·ẋ) and
+/// positive semi-definite (that energy is never negative; M + A is then positive definite and
+/// invertible); the linear damping dissipative, ẋᵀ·B_lin·ẋ ≥ 0 for every ẋ (its symmetric part
+/// positive semi-definite; it may be asymmetric, as forward-speed coefficients are); the
+/// quadratic damping's diagonal ≥ 0 (its off-diagonal terms are not checked: whether the
+/// element-wise form dissipates depends on the ratio of the velocities).
+fn check_hydrodynamics_keys(f: &ShipFile, path: &str) -> Result<(), ShipError> {
+    let h = &f.hydrodynamics;
+    let matrices = [
+        ("hydrodynamics.added_mass", &h.added_mass),
+        ("hydrodynamics.damping_linear", &h.damping_linear),
+        ("hydrodynamics.damping_quadratic", &h.damping_quadratic),
+    ];
+    if h.model == super::HydroModel::StripTheory {
+        let ctx = "with model = \"strip_theory\" (the default; set hydrodynamics.model = \"given\" to use given coefficients)";
+        for (key, m) in matrices {
+            if m.is_some() {
+                return Err(not_applicable(path, key, ctx));
+            }
+        }
+        if h.draft_m.is_some() {
+            return Err(not_applicable(path, "hydrodynamics.draft_m", ctx));
+        }
+        if !h.source.is_empty() {
+            return Err(not_applicable(path, "hydrodynamics.source", ctx));
+        }
+        return Ok(());
+    }
+    for (key, m) in matrices {
+        let Some(m) = m else { continue };
+        for (i, row) in m.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(value(
+                        path,
+                        &format!("{key}[{i}][{j}]"),
+                        format!("must be a number, got {v}"),
+                    ));
+                }
+            }
+        }
+    }
+    let dof = |i: usize| HYDRO_DOFS[i];
+    if let Some(a) = &h.added_mass {
+        let key = "hydrodynamics.added_mass";
+        for i in 0..3 {
+            for j in i + 1..3 {
+                let scale = (a[i][i] * a[j][j]).abs().sqrt();
+                if (a[i][j] - a[j][i]).abs() > SYMMETRY_TOLERANCE * scale {
+                    return Err(value(
+                        path,
+                        key,
+                        format!(
+                            "must be symmetric: [{i}][{j}] ({}–{}) = {} but [{j}][{i}] = {} \
+                             (the added mass of the fluid's kinetic energy ½·ẋᵀ·A·ẋ is symmetric)",
+                            dof(i),
+                            dof(j),
+                            a[i][j],
+                            a[j][i]
+                        ),
+                    ));
+                }
+            }
+        }
+        match scaled_min_eigenvalue(a) {
+            Err(i) => {
+                return Err(value(
+                    path,
+                    &format!("{key}[{i}][{i}]"),
+                    format!("the {} added mass must be ≥ 0, got {}", dof(i), a[i][i]),
+                ));
+            }
+            Ok(e) if e < -PSD_TOLERANCE => {
+                return Err(value(
+                    path,
+                    key,
+                    format!(
+                        "must be positive semi-definite (the fluid's kinetic energy is never \
+                         negative): a coupling exceeds √(A_ii·A_jj); smallest eigenvalue of the \
+                         matrix scaled to unit diagonal {e:.3e}"
+                    ),
+                ));
+            }
+            Ok(_) => {}
+        }
+    }
+    if let Some(b) = &h.damping_linear {
+        let key = "hydrodynamics.damping_linear";
+        match scaled_min_eigenvalue(b) {
+            Err(i) => {
+                return Err(value(
+                    path,
+                    &format!("{key}[{i}][{i}]"),
+                    format!("the {} damping must be ≥ 0, got {}", dof(i), b[i][i]),
+                ));
+            }
+            Ok(e) if e < -PSD_TOLERANCE => {
+                return Err(value(
+                    path,
+                    key,
+                    format!(
+                        "must dissipate energy, ẋᵀ·B·ẋ ≥ 0 for every motion ẋ (its symmetric part \
+                         positive semi-definite): a coupling exceeds √(B_ii·B_jj); smallest \
+                         eigenvalue of the symmetric part scaled to unit diagonal {e:.3e}"
+                    ),
+                ));
+            }
+            Ok(_) => {}
+        }
+    }
+    if let Some(q) = &h.damping_quadratic {
+        for (i, row) in q.iter().enumerate() {
+            nonneg(
+                path,
+                &format!("hydrodynamics.damping_quadratic[{i}][{i}]"),
+                row[i],
+            )?;
+        }
+    }
+    if let Some(t) = h.draft_m {
+        positive(path, "hydrodynamics.draft_m", t)?;
+        if t >= f.particulars.depth_m {
+            return Err(value(
+                path,
+                "hydrodynamics.draft_m",
+                format!(
+                    "draft {t} m is at or above the deck D = {} m",
+                    f.particulars.depth_m
+                ),
+            ));
+        }
     }
     Ok(())
 }

@@ -14,6 +14,7 @@
 //! | [`Radiation`] | Cummins memory Σ K_ij ∗ ẋ_j as state-space filters (App 2 [3.2.3]); A∞ in the mass matrix | the filter states |
 //! | [`SpeedTerms`] | the STF speed terms to first order in U (see [`super::model`]) | K33 driven by the pitch velocity |
 //! | [`ViscousRoll`] | B1·φ̇ + B2·φ̇·\|φ̇\| (Sec 1 [3.2.5]) | — |
+//! | [`GivenDamping`] | B_lin·ẋ + B_quad·(ẋ\|ẋ\|) of `[hydrodynamics] model = "given"` (then the only damping: no filters, zero diffraction and viscous roll) | — |
 //!
 //! More loads (an anti-rolling tank with its fluid angle as a degree of freedom, fins) plug in
 //! with [`super::simulate::Simulator::with_load`]: the pair `(L, E)` of two loads is a load,
@@ -476,6 +477,46 @@ impl Load for ViscousRoll {
     }
 }
 
+/// The damping of the given coefficients (`[hydrodynamics] model = "given"`, see
+/// [`super::model::GivenCoefficients`]): F_i = −Σⱼ (B_lin_ij·ẋⱼ + B_quad_ij·ẋⱼ·|ẋⱼ|) over
+/// heave, roll and pitch. Its B44 is the whole roll damping of the given mode (the viscous roll
+/// damping of Sec 1 [3.2.5] is zero there); nothing in strip-theory mode.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct GivenDamping {
+    linear: [[f64; 3]; 3],
+    quadratic: [[f64; 3]; 3],
+    active: bool,
+}
+
+impl GivenDamping {
+    /// The given damping of `model` (inactive without given coefficients).
+    pub fn new(model: &MotionModel) -> GivenDamping {
+        model
+            .given_coefficients()
+            .map_or(GivenDamping::default(), |g| GivenDamping {
+                linear: g.damping_linear,
+                quadratic: g.damping_quadratic,
+                active: true,
+            })
+    }
+}
+
+impl Load for GivenDamping {
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        if !self.active {
+            return;
+        }
+        let v = [stage.q_dot(0), stage.q_dot(1), stage.q_dot(2)];
+        let vq = v.map(|x| x * x.abs());
+        for (i, f) in force.iter_mut().take(3).enumerate() {
+            for j in 0..3 {
+                *f -= self.linear[i][j] * v[j] + self.quadratic[i][j] * vq[j];
+            }
+        }
+    }
+}
+
 /// The ship's loads of [`MotionModel`], summed in this order.
 #[derive(Debug, Clone)]
 pub struct ShipLoads<'a> {
@@ -489,6 +530,8 @@ pub struct ShipLoads<'a> {
     pub speed: SpeedTerms,
     /// Viscous roll damping.
     pub viscous: ViscousRoll,
+    /// The given damping (`[hydrodynamics] model = "given"`; inactive otherwise).
+    pub given: GivenDamping,
 }
 
 impl<'a> ShipLoads<'a> {
@@ -508,6 +551,7 @@ impl<'a> ShipLoads<'a> {
             radiation,
             speed,
             viscous: ViscousRoll(model.roll_damping),
+            given: GivenDamping::new(model),
         }
     }
 }
@@ -532,5 +576,6 @@ impl Load for ShipLoads<'_> {
         self.speed
             .eval(stage, slot.after(&self.radiation), dy, force);
         self.viscous.eval(stage, slot, dy, force);
+        self.given.eval(stage, slot, dy, force);
     }
 }

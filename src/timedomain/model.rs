@@ -31,7 +31,7 @@ use crate::hydrodynamics::sectional::{Frequency, SectionSolution};
 use crate::hydrodynamics::state_space::{FitOptions, MemoryReport, StateSpace};
 use crate::hydrodynamics::strip::{StripModel, StripOptions};
 use crate::hydrodynamics::{Dof, RadiationCoefficients};
-use crate::ship::{Condition, Ship};
+use crate::ship::{Condition, HydroModel, Hydrodynamics, Ship};
 use nalgebra::{DVector, Matrix3};
 
 /// The DOFs of the time-domain model, in the order of its vectors and matrices.
@@ -104,32 +104,7 @@ pub fn roll_inertia(strips: &StripModel, cond: &Condition) -> Result<RollInertia
     };
     let target = match (cond.kxx_given, cond.roll_period_s) {
         (false, Some(t)) => t,
-        (given, booklet) => {
-            let model_t = period_of(cond.kxx_m)?;
-            let warning = booklet
-                .filter(|t| (model_t / t - 1.0).abs() > ROLL_PERIOD_MISMATCH)
-                .map(|t| {
-                    format!(
-                        "loading condition {:?}: the model's natural roll period with the given \
-                         kxx {:.3} m is {model_t:.2} s, the booklet's Tθ {t:.2} s ({:+.1} %); the \
-                         model uses kxx",
-                        cond.name,
-                        cond.kxx_m,
-                        100.0 * (model_t / t - 1.0)
-                    )
-                });
-            return Ok(RollInertia {
-                kxx_m: cond.kxx_m,
-                source: if given {
-                    KxxSource::Given
-                } else {
-                    KxxSource::Default
-                },
-                model_roll_period_s: model_t,
-                booklet_roll_period_s: booklet,
-                warning,
-            });
-        }
+        _ => return Ok(kept_kxx(cond, period_of(cond.kxx_m)?)),
     };
     let refuse = |why: String| {
         TimeDomainError::Input(format!(
@@ -181,6 +156,173 @@ pub fn roll_inertia(strips: &StripModel, cond: &Condition) -> Result<RollInertia
         booklet_roll_period_s: Some(target),
         warning: None,
     })
+}
+
+/// The roll inertia of `cond` when its kxx is kept (given, or the Sec 1 [2.1.2] default),
+/// with the model's period `model_t` (s) and the warning when the booklet's Tθ differs by
+/// more than [`ROLL_PERIOD_MISMATCH`].
+fn kept_kxx(cond: &Condition, model_t: f64) -> RollInertia {
+    let booklet = cond.roll_period_s;
+    let warning = booklet
+        .filter(|t| (model_t / t - 1.0).abs() > ROLL_PERIOD_MISMATCH)
+        .map(|t| {
+            format!(
+                "loading condition {:?}: the model's natural roll period with the given \
+                 kxx {:.3} m is {model_t:.2} s, the booklet's Tθ {t:.2} s ({:+.1} %); the \
+                 model uses kxx",
+                cond.name,
+                cond.kxx_m,
+                100.0 * (model_t / t - 1.0)
+            )
+        });
+    RollInertia {
+        kxx_m: cond.kxx_m,
+        source: if cond.kxx_given {
+            KxxSource::Given
+        } else {
+            KxxSource::Default
+        },
+        model_roll_period_s: model_t,
+        booklet_roll_period_s: booklet,
+        warning,
+    }
+}
+
+/// The dry roll inertia of `cond` with the given constant roll added inertia `a44` (kg·m²)
+/// and roll restoring `c44` (N·m/rad) (`[hydrodynamics] model = "given"`): as
+/// [`roll_inertia`], with the uncoupled undamped roll ω²·(m·kxx² + A44) = C44 solved in closed
+/// form (A44 does not depend on ω): kxx = √((C44/ω² − A44)/m) at ω = 2π/Tθ.
+pub fn roll_inertia_given(
+    cond: &Condition,
+    a44: f64,
+    c44: f64,
+) -> Result<RollInertia, TimeDomainError> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mass = cond.displacement_t * 1000.0;
+    let period_of = |kxx: f64| two_pi * ((mass * kxx * kxx + a44) / c44).sqrt();
+    let target = match (cond.kxx_given, cond.roll_period_s) {
+        (false, Some(t)) => t,
+        _ => return Ok(kept_kxx(cond, period_of(cond.kxx_m))),
+    };
+    let refuse = |why: String| {
+        TimeDomainError::Input(format!(
+            "loading condition {:?}: roll_period_s = {target} s {why}",
+            cond.name
+        ))
+    };
+    if !(target.is_finite() && target > 0.0) {
+        return Err(refuse("must be a positive number of seconds".into()));
+    }
+    let w = two_pi / target;
+    let dry = c44 / (w * w) - a44;
+    if !(c44 > 0.0 && dry > 0.0) {
+        return Err(refuse(format!(
+            "cannot be reached by any positive kxx: the given roll added inertia \
+             hydrodynamics.added_mass[1][1] = {a44} kg·m² alone (kxx → 0) gives {:.2} s with GMC \
+             {:.3} m",
+            period_of(0.0),
+            cond.gm_m
+        )));
+    }
+    let kxx = (dry / mass).sqrt();
+    Ok(RollInertia {
+        kxx_m: kxx,
+        source: KxxSource::RollPeriod,
+        model_roll_period_s: period_of(kxx),
+        booklet_roll_period_s: Some(target),
+        warning: None,
+    })
+}
+
+/// The dry roll inertia of `cond` for the hydrodynamics of `ship`'s `[hydrodynamics]`: with
+/// the strips' A44(ω) ([`roll_inertia`]) or with the given constant A44
+/// ([`roll_inertia_given`]), the restoring from the strips' waterplane in both.
+pub fn roll_inertia_of(
+    ship: &Ship,
+    strips: &StripModel,
+    cond: &Condition,
+) -> Result<RollInertia, TimeDomainError> {
+    let h = &ship.file.hydrodynamics;
+    match h.model {
+        HydroModel::StripTheory => roll_inertia(strips, cond),
+        HydroModel::Given => {
+            let a44 = h.added_mass.map_or(0.0, |a| a[1][1]);
+            let mp = MassProperties::of_condition(cond);
+            let c44 =
+                rao::restoring_from(&Waterplane::of_strips(strips), &mp, &[Dof::Roll])[(0, 0)];
+            roll_inertia_given(cond, a44, c44)
+        }
+    }
+}
+
+/// Relative difference between a condition's mean draft and `[hydrodynamics] draft_m` beyond
+/// which the given-coefficient model warns: 5 % (added mass and damping change with the draft;
+/// the coefficients of one draft are a quick study at another).
+pub const GIVEN_DRAFT_MISMATCH: f64 = 0.05;
+
+/// The given hydrodynamic coefficients of a model (`[hydrodynamics] model = "given"`), over
+/// [`DOFS`] about G, row = force, column = motion.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GivenCoefficients {
+    /// Constant added mass A (kg, kg·m, kg·m²), in the mass matrix.
+    pub added_mass: [[f64; 3]; 3],
+    /// Linear damping B_lin (N·s/m, N·s, N·m·s/rad): F_i = −Σⱼ B_lin_ij·ẋⱼ.
+    pub damping_linear: [[f64; 3]; 3],
+    /// Quadratic damping B_quad (element-wise): F_i = −Σⱼ B_quad_ij·ẋⱼ·|ẋⱼ|.
+    pub damping_quadratic: [[f64; 3]; 3],
+    /// Where they come from (`[hydrodynamics] source`).
+    pub source: String,
+}
+
+/// Which hydrodynamics a model uses, for reports (`paroll simulate`, `paroll bench`, the
+/// database header).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct HydrodynamicsReport {
+    /// `strip_theory` or `given`.
+    pub model: HydroModel,
+    /// One line: what is in the model.
+    pub description: String,
+    /// The given coefficients (given mode only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub given: Option<GivenCoefficients>,
+}
+
+impl HydrodynamicsReport {
+    /// The report of the `[hydrodynamics]` table `h`.
+    pub fn of(h: &Hydrodynamics) -> HydrodynamicsReport {
+        match h.model {
+            HydroModel::StripTheory => HydrodynamicsReport {
+                model: h.model,
+                description: "strip theory: radiation memory functions (A∞ in the mass \
+                              matrix), linear diffraction, STF speed terms, viscous roll \
+                              damping of [roll_damping] (Sec 1 [3.2.5])"
+                    .into(),
+                given: None,
+            },
+            HydroModel::Given => {
+                let z = [[0.0; 3]; 3];
+                let source = if h.source.is_empty() {
+                    String::new()
+                } else {
+                    format!(" ({})", h.source)
+                };
+                HydrodynamicsReport {
+                    model: h.model,
+                    description: format!(
+                        "given coefficients of [hydrodynamics]{source}: constant added mass, \
+                         linear + quadratic damping; no memory functions, diffraction or speed \
+                         terms"
+                    ),
+                    given: Some(GivenCoefficients {
+                        added_mass: h.added_mass.unwrap_or(z),
+                        damping_linear: h.damping_linear.unwrap_or(z),
+                        damping_quadratic: h.damping_quadratic.unwrap_or(z),
+                        source: h.source.clone(),
+                    }),
+                }
+            }
+        }
+    }
 }
 
 /// Options of the model build.
@@ -266,6 +408,9 @@ pub struct MotionModel {
     pub radiation: RadiationCoefficients,
     /// Warnings collected on the way (damping range of validity, fits above target…).
     pub warnings: Vec<String>,
+    /// Which hydrodynamics are in the model (`[hydrodynamics]`); in given mode the
+    /// coefficients, the damping of which [`super::loads::GivenDamping`] applies.
+    pub hydrodynamics: HydrodynamicsReport,
 }
 
 fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
@@ -291,6 +436,9 @@ impl MotionModel {
             )));
         }
         let strips = StripModel::for_condition(ship, cond, opts.strips)?;
+        if ship.file.hydrodynamics.model == HydroModel::Given {
+            return MotionModel::build_given(ship, cond, strips, speed_ms, opts);
+        }
         let roll_inertia = roll_inertia(&strips, cond)?;
         let calibrated = Condition {
             kxx_m: roll_inertia.kxx_m,
@@ -415,9 +563,134 @@ impl MotionModel {
             section_solutions,
             radiation,
             warnings,
+            hydrodynamics: HydrodynamicsReport::of(&ship.file.hydrodynamics),
         };
         model.set_speed(ship, cond, speed_ms, opts)?;
         Ok(model)
+    }
+
+    /// The model of `cond` with the given coefficients of `[hydrodynamics]` (model = "given"):
+    /// no 2-D problems are solved (the strips give only the waterplane, the density and the
+    /// checks), no memory functions (no filters), no diffraction (no frequencies: zero force),
+    /// no speed terms (they need the K33 filter); the given A is `added_mass_inf` (in the mass
+    /// matrix through the radiation load), the given damping is the
+    /// [`super::loads::GivenDamping`] load, and its B44 replaces the viscous roll damping of
+    /// Sec 1 [3.2.5] (`roll_damping` is zero: not counted twice). The natural frequencies are
+    /// the uncoupled ω_i = √(C_ii/(M_ii + A_ii)).
+    fn build_given(
+        ship: &Ship,
+        cond: &Condition,
+        strips: StripModel,
+        speed_ms: f64,
+        opts: &ModelOptions,
+    ) -> Result<MotionModel, TimeDomainError> {
+        let t = std::time::Instant::now();
+        let hydrodynamics = HydrodynamicsReport::of(&ship.file.hydrodynamics);
+        let Some(given) = &hydrodynamics.given else {
+            return Err(TimeDomainError::Input(
+                "given hydrodynamics without coefficients".into(),
+            ));
+        };
+        let a = Matrix3::from_fn(|i, j| given.added_mass[i][j]);
+        let roll_inertia = {
+            let mp = MassProperties::of_condition(cond);
+            let wp = Waterplane::of_strips(&strips);
+            let c44 = rao::restoring_from(&wp, &mp, &[Dof::Roll])[(0, 0)];
+            roll_inertia_given(cond, a[(1, 1)], c44)?
+        };
+        let calibrated = Condition {
+            kxx_m: roll_inertia.kxx_m,
+            ..cond.clone()
+        };
+        let cond = &calibrated;
+        let mp = MassProperties::of_condition(cond);
+        let wp = Waterplane::of_strips(&strips);
+        let mut warnings: Vec<String> = roll_inertia.warning.iter().cloned().collect();
+        if let Some(t0) = ship.file.hydrodynamics.draft_m
+            && (cond.draft_mid_m / t0 - 1.0).abs() > GIVEN_DRAFT_MISMATCH
+        {
+            warnings.push(format!(
+                "loading condition {:?}: mean draft {:.3} m, the given hydrodynamic \
+                 coefficients belong to hydrodynamics.draft_m = {t0} m ({:+.1} %)",
+                cond.name,
+                cond.draft_mid_m,
+                100.0 * (cond.draft_mid_m / t0 - 1.0)
+            ));
+        }
+        if ship.file.roll_damping.is_some() {
+            warnings.push(
+                "hydrodynamics.model = \"given\": the time-domain roll damping is the given \
+                 B44 (damping_linear[1][1], damping_quadratic[1][1]); [roll_damping] is not \
+                 used by the time-domain model"
+                    .into(),
+            );
+        }
+        for d in &ship.file.anti_rolling {
+            warnings.push(format!(
+                "anti-rolling device {:?} ({}): its GM loss ({} m) is in the conditions, its \
+                 dynamics (tank flow, fin lift) are not modelled in the time domain \
+                 (Sec 1 [3.2.6])",
+                d.kind, d.description, d.gm_loss_m
+            ));
+        }
+        let mass = cond.displacement_t * 1000.0;
+        let inertia = [mass * cond.kxx_m.powi(2), mass * cond.kyy_m.powi(2)];
+        let m_rb = Matrix3::new(mass, 0.0, 0.0, 0.0, inertia[0], 0.0, 0.0, 0.0, inertia[1]);
+        let mass_inv = (m_rb + a)
+            .try_inverse()
+            .ok_or_else(|| TimeDomainError::Input("singular mass matrix".into()))?;
+        let c = rao::restoring_from(&wp, &mp, &DOFS);
+        let restoring_linear = Matrix3::from_fn(|i, j| c[(i, j)]);
+        let m_diag = [mass, inertia[0], inertia[1]];
+        let w = |i: usize| (restoring_linear[(i, i)] / (m_diag[i] + a[(i, i)])).sqrt();
+        let natural = rao::NaturalFrequencies {
+            heave_rad_s: w(0),
+            roll_rad_s: w(1),
+            pitch_rad_s: w(2),
+        };
+        let radiation = RadiationCoefficients {
+            dofs: DOFS.to_vec(),
+            reference_m: strips.reference_m,
+            speed_ms: 0.0,
+            omega_rad_s: Vec::new(),
+            added_mass: Vec::new(),
+            damping: Vec::new(),
+            added_mass_inf: nalgebra::DMatrix::from_fn(3, 3, |i, j| a[(i, j)]),
+        };
+        let mut model = MotionModel {
+            mass_kg: mass,
+            inertia_kg_m2: inertia,
+            roll_inertia,
+            cog_m: cond.cog_m(),
+            added_mass_inf: a,
+            mass_inv,
+            filters: Vec::new(),
+            speed_ms: 0.0,
+            roll_damping: LinearQuadratic {
+                b1_nms: 0.0,
+                b2_nms2: 0.0,
+            },
+            restoring_linear,
+            natural,
+            natural_roll_rad_s: natural.roll_rad_s,
+            strips,
+            diffraction_omegas: Vec::new(),
+            section_solutions: Vec::new(),
+            radiation,
+            warnings,
+            hydrodynamics,
+        };
+        model.set_speed(ship, cond, speed_ms, opts)?;
+        tracing::info!(
+            "given-coefficient model (no strip theory): {:.3} s",
+            t.elapsed().as_secs_f64()
+        );
+        Ok(model)
+    }
+
+    /// The given damping of the model (`[hydrodynamics] model = "given"`), if any.
+    pub fn given_coefficients(&self) -> Option<&GivenCoefficients> {
+        self.hydrodynamics.given.as_ref()
     }
 
     /// The same model at another speed (m/s): everything but the speed and the viscous roll
@@ -456,6 +729,25 @@ impl MotionModel {
         let strips = &self.strips;
         let nat = self.natural;
         let warnings = &mut self.warnings;
+        if self.hydrodynamics.given.is_some() {
+            // The given B44 (in the given-damping load) is the roll damping: Sec 1 [3.2.5]'s
+            // viscous roll damping is not added to it.
+            if let RollDampingChoice::Given(lq) = &opts.roll_damping
+                && (lq.b1_nms != 0.0 || lq.b2_nms2 != 0.0)
+            {
+                warnings.push(format!(
+                    "hydrodynamics.model = \"given\": the model option's viscous roll damping \
+                     (B1 {} N·m·s, B2 {} N·m·s²) is ignored; the given B44 replaces it",
+                    lq.b1_nms, lq.b2_nms2
+                ));
+            }
+            self.speed_ms = speed_ms;
+            self.roll_damping = LinearQuadratic {
+                b1_nms: 0.0,
+                b2_nms2: 0.0,
+            };
+            return Ok(());
+        }
         let roll_damping = match &opts.roll_damping {
             RollDampingChoice::Given(lq) => *lq,
             RollDampingChoice::Ship { amplitude_rad } => {
