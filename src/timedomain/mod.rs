@@ -1,7 +1,9 @@
 //! Non-linear time-domain ship motions in heave, roll and pitch (NR 667 Sec 1 [3.1.1],
 //! App 2 [3.2.3]): Froude-Krylov and hydrostatic forces from the instantaneous wetted hull,
 //! radiation through memory functions (Cummins, state-space form), linear diffraction, and
-//! linear + quadratic viscous roll damping (Sec 1 [3.2.5]).
+//! linear + quadratic viscous roll damping (Sec 1 [3.2.5]); or, with the ship file's
+//! `[hydrodynamics] model = "given"`, constant given added mass and linear + quadratic damping
+//! instead of all but the Froude-Krylov and hydrostatic forces (see [`model`]).
 //!
 //! * [`model`]: the equations of motion and their sea-independent parts (mass, A∞, radiation
 //!   filters, speed terms, viscous roll damping, diffraction transfer functions).

@@ -22,6 +22,13 @@
 //!   causal kernel); their effect on the pitch RAO is measured in the tests.
 //! * B_v: viscous roll damping, linear + quadratic (Sec 1 [3.2.5]), the wave part being in K₄₄
 //!   already (not counted twice, App 2 [3.3.3]).
+//!
+//! **Given coefficients** (`[hydrodynamics] model = "given"` of the ship file, for quick studies
+//! and comparison with other codes; docs/timedomain.md): A∞ is the given constant A, there are
+//! no filters (no K_ij), no diffraction (F_D = 0) and no speed terms (F_U = 0), B_v is zero and
+//! the given B_lin·ẋ + B_quad·(ẋ∘|ẋ|) (its B44 the whole roll damping) is the load
+//! [`super::loads::GivenDamping`]; F_FK+hs is the same. [`MotionModel::build`] takes that branch
+//! itself, so every command that simulates gets it; no 2-D problem is solved.
 
 use super::TimeDomainError;
 use crate::damping::LinearQuadratic;
