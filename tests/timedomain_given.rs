@@ -507,3 +507,94 @@ fn booklet_roll_period_calibrates_kxx_with_the_given_a44() {
         "{err}"
     );
 }
+
+fn paroll(args: &[&str]) -> std::process::Output {
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_paroll"))
+        .args(args)
+        .output()
+        .expect("paroll runs");
+    assert!(
+        o.status.success(),
+        "paroll {args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+/// The commands say which hydrodynamics they used: `paroll simulate` (text and JSON), and a
+/// database built with given coefficients records them in its header (`options.hydrodynamics`,
+/// shown by `paroll db info`), with a build warning — it cannot be taken for a strip-theory one.
+#[test]
+fn simulate_and_the_database_header_name_the_given_hydrodynamics() {
+    let (mass, c33, c44, c55) = closed_form();
+    let (i44, i55) = (mass * KXX * KXX, mass * KYY * KYY);
+    let dir = tempfile::tempdir().unwrap();
+    let b = |m: f64, c: f64| 0.2 * (m * c).sqrt();
+    given_barge(
+        dir.path(),
+        diag([0.8 * mass, 0.25 * i44, 0.9 * i55]),
+        diag([b(1.8 * mass, c33), b(1.25 * i44, c44), b(1.9 * i55, c55)]),
+        diag([0.0; 3]),
+    );
+    let ship = dir.path().join("barge.toml");
+    let ship = ship.to_str().unwrap();
+    let sim = [
+        "simulate",
+        "--ship",
+        ship,
+        "--hs-m",
+        "2",
+        "--tz-s",
+        "8",
+        "--duration-s",
+        "60",
+    ];
+    let text = String::from_utf8(paroll(&sim).stdout).unwrap();
+    assert!(
+        text.contains("hydrodynamics: given coefficients of [hydrodynamics] (test coefficients)"),
+        "{text}"
+    );
+    let json: serde_json::Value =
+        serde_json::from_slice(&paroll(&[&["--json"], &sim[..]].concat()).stdout).unwrap();
+    assert_eq!(json["hydrodynamics"]["model"], "given");
+    assert_eq!(
+        json["hydrodynamics"]["given"]["added_mass"][0][0],
+        0.8 * mass
+    );
+
+    let db = dir.path().join("given.prdb");
+    let db = db.to_str().unwrap();
+    let o = paroll(&[
+        "build-db",
+        "--ship",
+        ship,
+        "--condition",
+        "barge",
+        "--tz-s",
+        "8",
+        "--hs-m",
+        "2",
+        "--heading-step-deg",
+        "90",
+        "--speed-step-kn",
+        "10",
+        "--max-speed-kn",
+        "10",
+        "--realizations",
+        "1",
+        "--duration-s",
+        "60",
+        "--quiet",
+        "--out",
+        db,
+    ]);
+    let log = String::from_utf8_lossy(&o.stdout).to_string() + &String::from_utf8_lossy(&o.stderr);
+    assert!(log.contains("hydrodynamics.model = \"given\""), "{log}");
+    let info = String::from_utf8(paroll(&["db", "info", db]).stdout).unwrap();
+    assert!(info.contains("hydrodynamics: given coefficients"), "{info}");
+    let json: serde_json::Value =
+        serde_json::from_slice(&paroll(&["--json", "db", "info", db]).stdout).unwrap();
+    let h = &json["header"]["options"]["hydrodynamics"];
+    assert_eq!(h["model"], "given", "{h}");
+    assert_eq!(h["given"]["source"], "test coefficients", "{h}");
+}

@@ -284,6 +284,14 @@ pub fn run(args: &BuildDbArgs, out: &Output) -> anyhow::Result<()> {
             ));
         }
     }
+    if ship.file.hydrodynamics.model == paroll::ship::HydroModel::Given {
+        warnings.push(
+            "hydrodynamics.model = \"given\": constant given added mass and damping, no \
+             radiation memory and no diffraction, which NR 667 App 2 [3.2.3] asks for (the \
+             header records it)"
+                .into(),
+        );
+    }
     let req = BuildRequest {
         ship: &ship,
         grid: &grid,
