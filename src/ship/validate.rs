@@ -397,6 +397,30 @@ fn scaled_min_eigenvalue(m: &[[f64; 3]; 3]) -> Result<f64, usize> {
 /// The DOF names of the rows and columns of the `[hydrodynamics]` matrices.
 const HYDRO_DOFS: [&str; 3] = ["heave", "roll", "pitch"];
 
+/// Where a matrix that is not positive semi-definite fails: the pair (i, j) whose symmetric
+/// coupling exceeds √(m_ii·m_jj) most, or the three couplings together.
+fn psd_culprit(m: &[[f64; 3]; 3]) -> String {
+    let mut worst: Option<(usize, usize, f64)> = None;
+    for i in 0..3 {
+        for j in i + 1..3 {
+            let c = 0.5 * (m[i][j] + m[j][i]).abs();
+            let r = c / (m[i][i] * m[j][j]).sqrt();
+            if r > 1.0 && worst.is_none_or(|w| r > w.2) {
+                worst = Some((i, j, r));
+            }
+        }
+    }
+    match worst {
+        Some((i, j, _)) => format!(
+            "the {}–{} coupling ([{i}][{j}], [{j}][{i}]) exceeds √([{i}][{i}]·[{j}][{j}]) = {:.4e}",
+            HYDRO_DOFS[i],
+            HYDRO_DOFS[j],
+            (m[i][i] * m[j][j]).sqrt()
+        ),
+        None => "the three couplings together are too large".into(),
+    }
+}
+
 /// `[hydrodynamics]`: the matrices only with `model = "given"`; every element finite; the
 /// added mass symmetric (the fluid's kinetic energy is the quadratic form ½·ẋᵀ·A·ẋ) and
 /// positive semi-definite (that energy is never negative; M + A is then positive definite and
@@ -476,8 +500,9 @@ fn check_hydrodynamics_keys(f: &ShipFile, path: &str) -> Result<(), ShipError> {
                     key,
                     format!(
                         "must be positive semi-definite (the fluid's kinetic energy is never \
-                         negative): a coupling exceeds √(A_ii·A_jj); smallest eigenvalue of the \
-                         matrix scaled to unit diagonal {e:.3e}"
+                         negative): {}; smallest eigenvalue of the matrix scaled to unit \
+                         diagonal {e:.3e}",
+                        psd_culprit(a)
                     ),
                 ));
             }
@@ -500,8 +525,9 @@ fn check_hydrodynamics_keys(f: &ShipFile, path: &str) -> Result<(), ShipError> {
                     key,
                     format!(
                         "must dissipate energy, ẋᵀ·B·ẋ ≥ 0 for every motion ẋ (its symmetric part \
-                         positive semi-definite): a coupling exceeds √(B_ii·B_jj); smallest \
-                         eigenvalue of the symmetric part scaled to unit diagonal {e:.3e}"
+                         positive semi-definite): {} (of the symmetric part); smallest \
+                         eigenvalue of the symmetric part scaled to unit diagonal {e:.3e}",
+                        psd_culprit(b)
                     ),
                 ));
             }
