@@ -598,3 +598,38 @@ fn simulate_and_the_database_header_name_the_given_hydrodynamics() {
     assert_eq!(h["model"], "given", "{h}");
     assert_eq!(h["given"]["source"], "test coefficients", "{h}");
 }
+
+/// A given damping whose decay the explicit step cannot follow (an overdamped heave with
+/// B33/(Δ + A33) = 20 /s: RK4 needs Δt ≤ 2.5/20 s) is refused before the run, not integrated
+/// into a divergence.
+#[test]
+fn a_step_too_large_for_the_given_damping_is_refused() {
+    let (mass, ..) = closed_form();
+    let dir = tempfile::tempdir().unwrap();
+    let a33 = 0.8 * mass;
+    let (ship, cond) = given_barge(
+        dir.path(),
+        diag([a33, 0.25 * mass * KXX * KXX, 0.9 * mass * KYY * KYY]),
+        diag([20.0 * (mass + a33), 0.0, 0.0]),
+        diag([0.0; 3]),
+    );
+    let rest = SectionRestoring::new(&ship.hull, 40, ship.rho()).unwrap();
+    let prep =
+        PreparedCondition::new(&ship, &cond, &rest, &[0.0], &ModelOptions::default()).unwrap();
+    let sim = prep.simulators().unwrap().into_iter().next().unwrap();
+    assert!(
+        (sim.max_dt_s() - 2.5 / 20.0).abs() < 1e-9,
+        "{}",
+        sim.max_dt_s()
+    );
+    let opts = SimulationOptions {
+        dt_s: 0.25,
+        ..options(60.0, 1.0)
+    };
+    let mut input = prep.wave_input(&calm(), 0, 0.25).unwrap();
+    let err = sim.run(&mut input, 0.0, &opts).unwrap_err().to_string();
+    assert!(
+        err.contains("stability limit") && err.contains("given damping"),
+        "{err}"
+    );
+}

@@ -486,6 +486,8 @@ pub struct GivenDamping {
     linear: [[f64; 3]; 3],
     quadratic: [[f64; 3]; 3],
     active: bool,
+    /// Bound on the decay rate of the linear damping, ‖(M + A)⁻¹·B_lin‖∞, 1/s.
+    rate: f64,
 }
 
 impl GivenDamping {
@@ -493,15 +495,28 @@ impl GivenDamping {
     pub fn new(model: &MotionModel) -> GivenDamping {
         model
             .given_coefficients()
-            .map_or(GivenDamping::default(), |g| GivenDamping {
-                linear: g.damping_linear,
-                quadratic: g.damping_quadratic,
-                active: true,
+            .map_or(GivenDamping::default(), |g| {
+                let b = nalgebra::Matrix3::from_fn(|i, j| g.damping_linear[i][j]);
+                let mb = model.mass_inv * b;
+                let rate = (0..3)
+                    .map(|i| (0..3).map(|j| mb[(i, j)].abs()).sum::<f64>())
+                    .fold(0.0, f64::max);
+                GivenDamping {
+                    linear: g.damping_linear,
+                    quadratic: g.damping_quadratic,
+                    active: true,
+                    rate,
+                }
             })
     }
 }
 
 impl Load for GivenDamping {
+    /// The explicit step must resolve the linear damping's decay (an overdamped DOF is a fast
+    /// real pole of the first-order system).
+    fn fastest_rate(&self) -> f64 {
+        self.rate
+    }
     #[inline(always)]
     fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
         if !self.active {
@@ -565,7 +580,7 @@ impl Load for ShipLoads<'_> {
         self.radiation.add_mass(slot, mass);
     }
     fn fastest_rate(&self) -> f64 {
-        self.radiation.fastest_rate()
+        self.radiation.fastest_rate().max(self.given.fastest_rate())
     }
     #[inline(always)]
     fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {

@@ -357,7 +357,7 @@ impl<'a, L: Load> Simulator<'a, L> {
         }
         if dt > self.max_dt_s() {
             return Err(TimeDomainError::Input(format!(
-                "time step {dt} s above the stability limit {:.3} s of the radiation filters",
+                "time step {dt} s above the stability limit {:.3} s of the radiation filters or the given damping",
                 self.max_dt_s()
             )));
         }
