@@ -9,6 +9,7 @@
 //! | [`hydrostatics`] | exact immersed-hull integration, equilibrium, GZ, GM on a wave | App 2 [3.3.2] |
 //! | [`ship`] | the ship definition file (TOML): particulars, loading conditions, damping | Sec 1 [1.3] |
 //! | [`hydrodynamics`] | linear hydrodynamics: Frank close-fit sections, strip theory (STF), excitation (Froude-Krylov and diffraction apart), RAOs, Capytaine import, memory functions and their state-space fit | App 2 [3.2.2]–[3.2.3] |
+//! | [`devices`] | anti-rolling devices in the time domain: U-tube and flume tanks (fluid angle as a degree of freedom), active fins | Sec 1 [1.2.1], [3.2.6] |
 //! | [`damping`] | roll damping: ship-file coefficients, roll-decay fit, simplified Ikeda; linear + quadratic, wave part not counted twice | Sec 1 [3.2.5], App 2 [3.3.3] |
 //! | [`waves`] | PM/JONSWAP spectra, cos^n spreading, sea-state grid, realizations, encounter, incident-wave kinematics | Sec 1 [3.2.1], [3.3.1]–[3.3.2], App 1 [3.1.3] |
 //! | [`timedomain`] | non-linear heave-roll-pitch simulation: sectional Froude-Krylov + hydrostatics on the instantaneous wetted hull, Cummins radiation (state space), linear diffraction, viscous roll damping, RK4 | Sec 1 [3.1], App 2 [3.2.3] |
@@ -44,6 +45,7 @@
 pub mod assessment;
 pub mod damping;
 pub mod database;
+pub mod devices;
 pub mod geometry;
 pub mod guidance;
 pub mod hydrodynamics;

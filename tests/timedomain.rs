@@ -505,8 +505,8 @@ fn a_model_at_another_speed_equals_a_fresh_build() {
     assert_eq!(moved.filters.len(), fresh.filters.len());
 }
 
-/// An anti-rolling device of the ship file (Sec 1 [3.2.6]) is not silently ignored: its
-/// dynamics are not modelled in the time domain, and the model says so.
+/// An anti-rolling device of the ship file given by its GM loss only (Sec 1 [3.2.6]) is not
+/// silently ignored: its dynamics are not simulated, and the model says so.
 #[test]
 fn anti_rolling_devices_are_flagged() {
     let (mut ship, cond) = s175();
@@ -515,7 +515,8 @@ fn anti_rolling_devices_are_flagged() {
         .push(paroll::ship::AntiRollingDevice {
             kind: paroll::ship::DeviceKind::Tank,
             description: "U-tank".into(),
-            gm_loss_m: 0.05,
+            gm_loss_m: Some(0.05),
+            ..Default::default()
         });
     let model = MotionModel::build(&ship, &cond, 0.0, &options(0.0)).unwrap();
     assert!(

@@ -104,6 +104,7 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
     let doc = serde_json::json!({
         "ship": ship.name(),
         "notation": ship.notation(),
+        "notation_devices": ship.notation_devices(),
         "rule_length_m": p.rule_length_m,
         "breadth_m": p.breadth_m,
         "depth_m": p.depth_m,
@@ -128,6 +129,10 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
             p.full_load_draft_m,
             ship.notation()
         );
+        for d in ship.notation_devices() {
+            println!("  {} device: {}", ship.notation(), super::escape(&d));
+        }
+        print_device_gm_losses(&booklet);
         println!(
             "Am {:.2} m²   Cm {:.4}   AK {:.2} m²   SW {}   {}",
             check.am_m2, check.cm, check.ak_m2, check.sw, check.rpr.formula
@@ -201,4 +206,20 @@ pub fn run(args: &CheckArgs, out: &Output) -> anyhow::Result<()> {
             println!("wrote {}", f.display());
         }
     })
+}
+
+/// One line per booklet condition and device: the GM loss and whether it is in KG or carried
+/// by the simulated device (Sec 1 [3.2.6]; shared with `paroll loading`).
+pub(super) fn print_device_gm_losses(booklet: &[paroll::ship::Condition]) {
+    for c in booklet {
+        for d in &c.device_gm_losses {
+            println!(
+                "  {:<34} device {} GM loss {:.4} m: {}",
+                super::escape(&c.name),
+                d.index,
+                d.gm_loss_m,
+                d.source
+            );
+        }
+    }
 }

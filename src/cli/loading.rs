@@ -61,6 +61,10 @@ pub fn run(args: &LoadingArgs, out: &Output) -> anyhow::Result<()> {
                 super::escape(&c.name), c.displacement_t, c.draft_aft_m, c.draft_fwd_m, c.trim_deg, c.lcg_m, c.kg_corrected_m, c.gm_m, c.kxx_m, verdict
             );
         }
+        if booklet.iter().any(|c| !c.device_gm_losses.is_empty()) {
+            println!("GM loss of the anti-rolling devices (Sec 1 [3.2.6]):");
+            super::check::print_device_gm_losses(&booklet);
+        }
         println!();
         println!(
             "Loading conditions of Sec 1 [2.1]: {} GM steps, Δf = {:.5} s⁻¹ (≤ {}), √GM step {:.4} √m",

@@ -3,6 +3,7 @@
 //! (displacement within 2 %, trim within 0.1°, GMt) when the booklet gives both forms.
 
 use super::{ConditionRole, LoadingSpec, Ship, ShipError};
+use crate::devices::{DeviceGmLoss, gm_losses};
 use crate::hydrostatics::{self, Hydrostatics, Pose};
 use tracing::warn;
 
@@ -53,7 +54,8 @@ pub struct Condition {
     pub lcg_m: f64,
     /// Transverse centre of gravity, m to port.
     pub tcg_m: f64,
-    /// Height of G corrected for free surfaces (and device GM loss), m above base.
+    /// Height of G corrected for free surfaces and the `gm_loss_m` of devices given by it alone
+    /// (a simulated tank's free surface is not in it: see `device_gm_losses`), m above base.
     pub kg_corrected_m: f64,
     /// Transverse metacentre above base at this floating position, m.
     pub km_m: f64,
@@ -75,6 +77,8 @@ pub struct Condition {
     pub pose: Pose,
     /// Booklet comparisons.
     pub checks: ConditionChecks,
+    /// The GM loss of every anti-rolling device and whether it is in KG (Sec 1 [3.2.6]).
+    pub device_gm_losses: Vec<DeviceGmLoss>,
 }
 
 impl Condition {
@@ -125,6 +129,7 @@ impl Condition {
                 within_tolerance: true,
                 ..Default::default()
             },
+            device_gm_losses: gm_losses(ship, h.displacement_t, h.kmt_m - gm_m),
         }
     }
 }
@@ -209,7 +214,15 @@ pub fn resolve(ship: &Ship, spec: &LoadingSpec) -> Result<Condition, ShipError> 
         }
     };
     let h = Hydrostatics::at_pose(&ship.hull, lpp, rho, &pose);
-    let device_loss: f64 = ship.file.anti_rolling.iter().map(|d| d.gm_loss_m).sum();
+    // Only the devices given by their GM loss alone: a simulated tank carries its own free
+    // surface (crate::devices), counting it in KG as well would count it twice.
+    let device_loss: f64 = ship
+        .file
+        .anti_rolling
+        .iter()
+        .filter(|d| !d.is_modelled())
+        .map(|d| d.gm_loss_m.unwrap_or(0.0))
+        .sum();
     let (kg, gm) = match (spec.vcg_m, spec.gm_m) {
         (Some(vcg), booklet_gm) => {
             let kg = vcg + spec.free_surface_correction_m + device_loss;
@@ -334,5 +347,6 @@ pub fn resolve(ship: &Ship, spec: &LoadingSpec) -> Result<Condition, ShipError> 
         kzz_m: spec.kzz_m.unwrap_or(kyy),
         pose,
         checks,
+        device_gm_losses: gm_losses(ship, rho * volume / 1000.0, kg),
     })
 }

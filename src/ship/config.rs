@@ -342,7 +342,7 @@ pub struct RollDamping {
 }
 
 /// Kind of anti-rolling device (bilge keels are given separately).
-#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Serialize, Deserialize, PartialEq, Eq, Default)]
 #[serde(rename_all = "snake_case")]
 pub enum DeviceKind {
     /// Passive or active anti-roll tank.
@@ -350,11 +350,17 @@ pub enum DeviceKind {
     /// Stabiliser fins.
     Fins,
     /// Anything else (gyro, rudder roll stabilisation…).
+    #[default]
     Other,
 }
 
-/// An anti-rolling device (NR 667 Sec 1 [3.2.6]).
-#[derive(Debug, Clone, Serialize, Deserialize)]
+/// An anti-rolling device (NR 667 Sec 1 [3.2.6]). A device is either given by its static GM
+/// loss only (`gm_loss_m`, added to KG of every condition; the device's dynamics are then not
+/// modelled) or by a model table — `[anti_rolling.u_tube]` or `[anti_rolling.flume]` for
+/// `kind = "tank"`, `[anti_rolling.fins]` for `kind = "fins"` — whose dynamics the time
+/// domain simulates ([`crate::devices`]); a modelled tank brings its own free surface, so
+/// `gm_loss_m` is refused with a model table (never counted twice).
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AntiRollingDevice {
     /// What it is.
@@ -362,9 +368,122 @@ pub struct AntiRollingDevice {
     /// Description (make, geometry, filling levels…).
     #[serde(default)]
     pub description: String,
-    /// Loss of GM from the device's free surface, m (tanks), applied to every condition.
+    /// Loss of GM from the device's free surface, m, added to KG of every condition; only for a
+    /// device without a model table (default 0).
     #[serde(default)]
-    pub gm_loss_m: f64,
+    pub gm_loss_m: Option<f64>,
+    /// Passive U-tube tank (`kind = "tank"`), simulated with its fluid angle as a degree of
+    /// freedom.
+    #[serde(default)]
+    pub u_tube: Option<UTubeTankConfig>,
+    /// Free-surface (flume) tank (`kind = "tank"`), simulated by its first sloshing mode.
+    #[serde(default)]
+    pub flume: Option<FlumeTankConfig>,
+    /// Active stabiliser fins (`kind = "fins"`).
+    #[serde(default)]
+    pub fins: Option<FinsConfig>,
+}
+
+impl AntiRollingDevice {
+    /// Whether the device's dynamics are simulated (it has a model table).
+    pub fn is_modelled(&self) -> bool {
+        self.u_tube.is_some() || self.flume.is_some() || self.fins.is_some()
+    }
+}
+
+/// A passive U-tube anti-roll tank (`[anti_rolling.u_tube]`): two vertical reservoirs on
+/// either side, joined at the bottom by a horizontal duct, symmetric about the centreline
+/// (NR 667 Sec 1 [3.2.6]; model in [`crate::devices::UTube`]). Heights are in the body frame
+/// (above the base line), lengths along x, breadths along y.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct UTubeTankConfig {
+    /// Breadth of one reservoir (along y), m.
+    pub reservoir_breadth_m: f64,
+    /// Length of the reservoirs (along x), m.
+    pub reservoir_length_m: f64,
+    /// Height of the reservoirs from the duct bottom to their top, m.
+    pub reservoir_height_m: f64,
+    /// Distance between the centres of the two reservoirs (along y), m.
+    pub reservoir_spacing_m: f64,
+    /// Height of the duct (vertical), m.
+    pub duct_height_m: f64,
+    /// Breadth of the duct (along x), m.
+    pub duct_breadth_m: f64,
+    /// Height of the duct bottom above the base line, m.
+    pub duct_bottom_above_base_m: f64,
+    /// Longitudinal position of the tank's centre, m forward of the AP.
+    pub x_m: f64,
+    /// Height of the free surface at rest above the duct bottom (filling level), m.
+    pub fluid_level_m: f64,
+    /// Density of the tank fluid, kg/m³ (default 1025, sea water).
+    #[serde(default = "default_rho")]
+    pub fluid_density_kg_m3: f64,
+    /// Linear damping of the fluid motion as a fraction of critical, – (duct friction; from a
+    /// model test or the maker).
+    pub linear_damping_ratio: f64,
+    /// Pressure-loss coefficient K of the duct on its velocity head (Δp = ½ρK·v_d·|v_d|:
+    /// entry, two bends, exit, valves), –.
+    pub duct_loss_coefficient: f64,
+}
+
+/// A free-surface (flume) anti-roll tank (`[anti_rolling.flume]`): one rectangular tank
+/// across the ship, partly filled, on the centreline (model in [`crate::devices::Flume`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FlumeTankConfig {
+    /// Breadth of the tank (along y), m.
+    pub breadth_m: f64,
+    /// Length of the tank (along x), m.
+    pub length_m: f64,
+    /// Internal height of the tank, m.
+    pub height_m: f64,
+    /// Height of the tank bottom above the base line, m.
+    pub bottom_above_base_m: f64,
+    /// Longitudinal position of the tank's centre, m forward of the AP.
+    pub x_m: f64,
+    /// Depth of the fluid at rest (filling level), m.
+    pub fluid_depth_m: f64,
+    /// Density of the tank fluid, kg/m³ (default 1025, sea water).
+    #[serde(default = "default_rho")]
+    pub fluid_density_kg_m3: f64,
+    /// Linear damping of the first sloshing mode as a fraction of critical, – (baffles, the
+    /// bore; from a model test or the maker).
+    pub linear_damping_ratio: f64,
+}
+
+/// Active stabiliser fins (`[anti_rolling.fins]`), driven by the roll feedback
+/// α = −(k_p·φ + k_d·φ̇) through a rate-limited actuator (model in
+/// [`crate::devices::Fins`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FinsConfig {
+    /// Number of fins (half on each side; default 2).
+    #[serde(default = "two")]
+    pub count: usize,
+    /// Projected area of one fin, m².
+    pub area_m2: f64,
+    /// Lift slope dC_L/dα of one fin, 1/rad.
+    pub lift_slope_per_rad: f64,
+    /// Stall angle of attack, deg: beyond it the lift does not grow.
+    pub stall_angle_deg: f64,
+    /// Largest fin angle, deg.
+    pub max_angle_deg: f64,
+    /// Largest fin rate, deg/s.
+    pub max_rate_deg_s: f64,
+    /// Time constant of the fin actuator, s.
+    pub actuator_time_constant_s: f64,
+    /// Lever of the fin lift about the roll axis (distance of the fin's centre of pressure
+    /// from the ship's centreline plane through G, normal to the lift), m.
+    pub arm_m: f64,
+    /// Roll-angle gain k_p, rad of fin per rad of roll.
+    pub roll_gain: f64,
+    /// Roll-rate gain k_d, rad of fin per rad/s of roll rate, s.
+    pub roll_rate_gain_s: f64,
+}
+
+fn two() -> usize {
+    2
 }
 
 /// Lashing notation of the ship (NR 667 Sec 1 [4.1.1], [4.2.3]).

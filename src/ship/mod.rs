@@ -170,6 +170,7 @@ impl Ship {
             }
         };
         validate::check_bilge_keels(&file, &hull, &p)?;
+        validate::check_devices_fit(&file, &hull, &p)?;
         Ok(Ship {
             path: path.to_path_buf(),
             file,
@@ -240,6 +241,35 @@ impl Ship {
         } else {
             "PaRoll2"
         }
+    }
+
+    /// The anti-rolling devices the notation of [`Ship::notation`] is based on (Sec 1 [1.2.1]),
+    /// one line each: kind, description, and whether its dynamics are simulated
+    /// ([`crate::devices`]) or only its GM loss is in the conditions' KG.
+    pub fn notation_devices(&self) -> Vec<String> {
+        self.file
+            .anti_rolling
+            .iter()
+            .enumerate()
+            .map(|(i, d)| {
+                let model = if d.u_tube.is_some() {
+                    "U-tube tank, simulated (fluid angle as a degree of freedom)".to_string()
+                } else if d.flume.is_some() {
+                    "flume tank, simulated (first sloshing mode)".to_string()
+                } else if d.fins.is_some() {
+                    "active fins, simulated (lift with stall, rate-limited actuator)".to_string()
+                } else {
+                    format!(
+                        "not simulated: GM loss {} m in KG only",
+                        d.gm_loss_m.unwrap_or(0.0)
+                    )
+                };
+                format!(
+                    "anti_rolling[{i}] {:?} \"{}\": {model}",
+                    d.kind, d.description
+                )
+            })
+            .collect()
     }
 
     /// Resolves every booklet condition into a complete [`Condition`], each checked against

@@ -139,6 +139,7 @@ pub(super) fn check_file(f: &ShipFile, path: &str) -> Result<(), ShipError> {
         }
     }
     check_damping_keys(f, path)?;
+    check_device_keys(f, path)?;
     check_criterion_keys(f, path)?;
     for (i, c) in f.loading.iter().enumerate() {
         check_condition_keys(f, i, c, path)?;
@@ -873,6 +874,389 @@ pub(super) fn check_bilge_keels(f: &ShipFile, hull: &Hull, path: &str) -> Result
                 "the bilge keels run from x = {a:.3} to {b:.3} m, off the hull (x {x0:.3} … {x1:.3} m)"
             ),
         ));
+    }
+    Ok(())
+}
+
+/// A number in `lo…hi` (inclusive unless `open`), else an error naming `key` and the range.
+fn in_range(path: &str, key: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<(), ShipError> {
+    if v.is_finite() && v >= lo && v <= hi {
+        Ok(())
+    } else {
+        Err(value(
+            path,
+            key,
+            format!("must be in {lo}…{hi}{unit}, got {v}"),
+        ))
+    }
+}
+
+/// Valid density of a tank fluid, kg/m³: fresh water to heavy brine.
+pub const TANK_FLUID_DENSITY_KG_M3: (f64, f64) = (900.0, 1300.0);
+/// Largest fluid depth over breadth of a flume tank, –: the model is the shallow-water first
+/// sloshing mode ([`crate::devices::Flume`]).
+pub const FLUME_MAX_DEPTH_RATIO: f64 = 0.25;
+
+/// The keys of `[[anti_rolling]]` and their model tables (Sec 1 [3.2.6]): ranges, the table
+/// that fits the kind, `gm_loss_m` only without a model (never counted twice), at most one
+/// simulated tank and one set of fins, the tank inside B and D and within Lpp.
+pub(super) fn check_device_keys(f: &ShipFile, path: &str) -> Result<(), ShipError> {
+    use super::DeviceKind;
+    let p = &f.particulars;
+    let (mut tanks, mut fins) = (None::<usize>, None::<usize>);
+    for (i, d) in f.anti_rolling.iter().enumerate() {
+        let k = |s: &str| format!("anti_rolling[{i}].{s}");
+        let kind = match d.kind {
+            DeviceKind::Tank => "tank",
+            DeviceKind::Fins => "fins",
+            DeviceKind::Other => "other",
+        };
+        let ctx = format!("with kind = \"{kind}\"");
+        for (key, given, applies) in [
+            ("u_tube", d.u_tube.is_some(), d.kind == DeviceKind::Tank),
+            ("flume", d.flume.is_some(), d.kind == DeviceKind::Tank),
+            ("fins", d.fins.is_some(), d.kind == DeviceKind::Fins),
+        ] {
+            if given && !applies {
+                return Err(not_applicable(path, &k(key), &ctx));
+            }
+        }
+        if d.u_tube.is_some() && d.flume.is_some() {
+            return Err(value(
+                path,
+                &k("flume"),
+                "a tank is either a U-tube or a flume tank: give one of [anti_rolling.u_tube], \
+                 [anti_rolling.flume]"
+                    .into(),
+            ));
+        }
+        if let Some(g) = d.gm_loss_m {
+            if d.is_modelled() {
+                return Err(value(
+                    path,
+                    &k("gm_loss_m"),
+                    "not with a model table: a simulated tank's free-surface GM loss is derived \
+                     from its geometry and carried by the simulation (paroll loading reports it), \
+                     fins have none; giving it as well would count it twice (Sec 1 [3.2.6])"
+                        .into(),
+                ));
+            }
+            in_range(path, &k("gm_loss_m"), g, 0.0, 0.5 * p.depth_m, " m")?;
+        }
+        if d.u_tube.is_some() || d.flume.is_some() {
+            if let Some(j) = tanks {
+                return Err(value(
+                    path,
+                    &k("kind"),
+                    format!(
+                        "anti_rolling[{j}] is already a simulated tank: at most one is modelled"
+                    ),
+                ));
+            }
+            tanks = Some(i);
+        }
+        if d.fins.is_some() {
+            if let Some(j) = fins {
+                return Err(value(
+                    path,
+                    &k("fins"),
+                    format!(
+                        "anti_rolling[{j}] already has fins: give all fins in one table (count)"
+                    ),
+                ));
+            }
+            fins = Some(i);
+        }
+        let rho = (TANK_FLUID_DENSITY_KG_M3.0, TANK_FLUID_DENSITY_KG_M3.1);
+        // Breadth across y, bottom and top heights, x range, with the keys naming them.
+        let fit = |breadth: f64,
+                   bkey: &str,
+                   bottom: f64,
+                   botkey: &str,
+                   top: f64,
+                   topkey: &str,
+                   x: f64,
+                   len: f64|
+         -> Result<(), ShipError> {
+            if breadth > p.breadth_m {
+                return Err(value(
+                    path,
+                    &k(bkey),
+                    format!(
+                        "the tank is {breadth} m across, wider than the ship (B = {} m)",
+                        p.breadth_m
+                    ),
+                ));
+            }
+            in_range(
+                path,
+                &k(botkey),
+                bottom,
+                0.0,
+                p.depth_m,
+                " m above the base line",
+            )?;
+            if top > p.depth_m {
+                return Err(value(
+                    path,
+                    &k(topkey),
+                    format!(
+                        "the tank's top at {top} m above the base line is above the deck (D = {} m)",
+                        p.depth_m
+                    ),
+                ));
+            }
+            let (a, b) = (x - 0.5 * len, x + 0.5 * len);
+            if !(x.is_finite() && a >= 0.0 && b <= p.lpp_m) {
+                return Err(value(
+                    path,
+                    &k("x_m"),
+                    format!(
+                        "the tank runs from x = {a} to {b} m: it must lie within 0…{} m (Lpp)",
+                        p.lpp_m
+                    ),
+                ));
+            }
+            Ok(())
+        };
+        if let Some(u) = &d.u_tube {
+            let t = |s: &str| k(&format!("u_tube.{s}"));
+            for (key, v) in [
+                ("reservoir_breadth_m", u.reservoir_breadth_m),
+                ("reservoir_length_m", u.reservoir_length_m),
+                ("reservoir_height_m", u.reservoir_height_m),
+                ("reservoir_spacing_m", u.reservoir_spacing_m),
+                ("duct_height_m", u.duct_height_m),
+                ("duct_breadth_m", u.duct_breadth_m),
+            ] {
+                positive(path, &t(key), v)?;
+            }
+            in_range(
+                path,
+                &t("fluid_density_kg_m3"),
+                u.fluid_density_kg_m3,
+                rho.0,
+                rho.1,
+                " kg/m³",
+            )?;
+            in_range(
+                path,
+                &t("linear_damping_ratio"),
+                u.linear_damping_ratio,
+                0.0,
+                1.0,
+                "",
+            )?;
+            in_range(
+                path,
+                &t("duct_loss_coefficient"),
+                u.duct_loss_coefficient,
+                0.0,
+                100.0,
+                "",
+            )?;
+            if u.reservoir_spacing_m <= u.reservoir_breadth_m {
+                return Err(value(
+                    path,
+                    &t("reservoir_spacing_m"),
+                    format!(
+                        "the reservoir centres {} m apart with reservoirs {} m broad overlap: \
+                         the spacing must exceed the breadth",
+                        u.reservoir_spacing_m, u.reservoir_breadth_m
+                    ),
+                ));
+            }
+            if u.duct_height_m >= u.reservoir_height_m {
+                return Err(value(
+                    path,
+                    &t("duct_height_m"),
+                    format!(
+                        "must be below the reservoir height {} m, got {}",
+                        u.reservoir_height_m, u.duct_height_m
+                    ),
+                ));
+            }
+            if !(u.fluid_level_m > u.duct_height_m && u.fluid_level_m < u.reservoir_height_m) {
+                return Err(value(
+                    path,
+                    &t("fluid_level_m"),
+                    format!(
+                        "the free surface must be in the reservoirs, above the duct and below their \
+                         top: {} < fluid_level_m < {} m, got {}",
+                        u.duct_height_m, u.reservoir_height_m, u.fluid_level_m
+                    ),
+                ));
+            }
+            if u.duct_breadth_m > u.reservoir_length_m {
+                return Err(value(
+                    path,
+                    &t("duct_breadth_m"),
+                    format!(
+                        "the duct ({} m along x) cannot be longer than the reservoirs ({} m)",
+                        u.duct_breadth_m, u.reservoir_length_m
+                    ),
+                ));
+            }
+            fit(
+                u.reservoir_spacing_m + u.reservoir_breadth_m,
+                "u_tube.reservoir_spacing_m",
+                u.duct_bottom_above_base_m,
+                "u_tube.duct_bottom_above_base_m",
+                u.duct_bottom_above_base_m + u.reservoir_height_m,
+                "u_tube.reservoir_height_m",
+                u.x_m,
+                u.reservoir_length_m,
+            )?;
+        }
+        if let Some(u) = &d.flume {
+            let t = |s: &str| k(&format!("flume.{s}"));
+            for (key, v) in [
+                ("breadth_m", u.breadth_m),
+                ("length_m", u.length_m),
+                ("height_m", u.height_m),
+                ("fluid_depth_m", u.fluid_depth_m),
+            ] {
+                positive(path, &t(key), v)?;
+            }
+            in_range(
+                path,
+                &t("fluid_density_kg_m3"),
+                u.fluid_density_kg_m3,
+                rho.0,
+                rho.1,
+                " kg/m³",
+            )?;
+            in_range(
+                path,
+                &t("linear_damping_ratio"),
+                u.linear_damping_ratio,
+                0.0,
+                1.0,
+                "",
+            )?;
+            let hmax = (FLUME_MAX_DEPTH_RATIO * u.breadth_m).min(u.height_m);
+            if u.fluid_depth_m >= hmax {
+                return Err(value(
+                    path,
+                    &t("fluid_depth_m"),
+                    format!(
+                        "must be below {hmax} m (the tank height, and {FLUME_MAX_DEPTH_RATIO}·breadth: \
+                         the flume model is the shallow-water sloshing mode), got {}",
+                        u.fluid_depth_m
+                    ),
+                ));
+            }
+            fit(
+                u.breadth_m,
+                "flume.breadth_m",
+                u.bottom_above_base_m,
+                "flume.bottom_above_base_m",
+                u.bottom_above_base_m + u.height_m,
+                "flume.height_m",
+                u.x_m,
+                u.length_m,
+            )?;
+        }
+        if let Some(u) = &d.fins {
+            let t = |s: &str| k(&format!("fins.{s}"));
+            if !(2..=8).contains(&u.count) || u.count % 2 != 0 {
+                return Err(value(
+                    path,
+                    &t("count"),
+                    format!("must be 2, 4, 6 or 8 (half on each side), got {}", u.count),
+                ));
+            }
+            in_range(path, &t("area_m2"), u.area_m2, 0.01, 100.0, " m²")?;
+            in_range(
+                path,
+                &t("lift_slope_per_rad"),
+                u.lift_slope_per_rad,
+                0.1,
+                2.0 * std::f64::consts::PI,
+                " /rad (2π: the thin-aerofoil limit)",
+            )?;
+            in_range(
+                path,
+                &t("stall_angle_deg"),
+                u.stall_angle_deg,
+                1.0,
+                45.0,
+                "°",
+            )?;
+            in_range(path, &t("max_angle_deg"), u.max_angle_deg, 1.0, 45.0, "°")?;
+            in_range(
+                path,
+                &t("max_rate_deg_s"),
+                u.max_rate_deg_s,
+                0.1,
+                100.0,
+                " °/s",
+            )?;
+            in_range(
+                path,
+                &t("actuator_time_constant_s"),
+                u.actuator_time_constant_s,
+                0.1,
+                10.0,
+                " s",
+            )?;
+            in_range(path, &t("arm_m"), u.arm_m, 0.1, p.breadth_m, " m (up to B)")?;
+            in_range(path, &t("roll_gain"), u.roll_gain, 0.0, 100.0, "")?;
+            in_range(
+                path,
+                &t("roll_rate_gain_s"),
+                u.roll_rate_gain_s,
+                0.0,
+                100.0,
+                " s",
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// A simulated tank against the hull: inside the hull's breadth at both ends and at its bottom
+/// and top (Sec 1 [3.2.6], the geometry of the tank).
+pub(super) fn check_devices_fit(f: &ShipFile, hull: &Hull, path: &str) -> Result<(), ShipError> {
+    for (i, d) in f.anti_rolling.iter().enumerate() {
+        let (half, bottom, top, x, len, key) = if let Some(u) = &d.u_tube {
+            (
+                0.5 * (u.reservoir_spacing_m + u.reservoir_breadth_m),
+                u.duct_bottom_above_base_m,
+                u.duct_bottom_above_base_m + u.reservoir_height_m,
+                u.x_m,
+                u.reservoir_length_m,
+                "u_tube.reservoir_spacing_m",
+            )
+        } else if let Some(u) = &d.flume {
+            (
+                0.5 * u.breadth_m,
+                u.bottom_above_base_m,
+                u.bottom_above_base_m + u.height_m,
+                u.x_m,
+                u.length_m,
+                "flume.breadth_m",
+            )
+        } else {
+            continue;
+        };
+        for xe in [x - 0.5 * len, x + 0.5 * len] {
+            for z in [bottom, top] {
+                let hb = hull.section_at(xe).map_or(0.0, |s| s.half_breadth_at(z));
+                if hb < half {
+                    return Err(value(
+                        path,
+                        &format!("anti_rolling[{i}].{key}"),
+                        format!(
+                            "the tank ({:.3} m across) does not fit in the hull at x = {xe:.3} m, \
+                             z = {z:.3} m, where the hull is {:.3} m broad",
+                            2.0 * half,
+                            2.0 * hb
+                        ),
+                    ));
+                }
+            }
+        }
     }
     Ok(())
 }

@@ -14,6 +14,7 @@
 //! | [`Radiation`] | Cummins memory Σ K_ij ∗ ẋ_j as state-space filters (App 2 [3.2.3]); A∞ in the mass matrix | the filter states |
 //! | [`SpeedTerms`] | the STF speed terms to first order in U (see [`super::model`]) | K33 driven by the pitch velocity |
 //! | [`ViscousRoll`] | B1·φ̇ + B2·φ̇·\|φ̇\| (Sec 1 [3.2.5]) | — |
+//! | [`Devices`] | the anti-rolling devices of the ship file (Sec 1 [3.2.6], [`crate::devices`]) | the tank's fluid angle (a degree of freedom), the fin angle |
 //!
 //! More loads (an anti-rolling tank with its fluid angle as a degree of freedom, fins) plug in
 //! with [`super::simulate::Simulator::with_load`]: the pair `(L, E)` of two loads is a load,
@@ -29,6 +30,7 @@
 use super::model::{MotionModel, RadiationFilter};
 use super::restoring::{PressureLoad, SectionRestoring, StationWave};
 use crate::damping::LinearQuadratic;
+use crate::devices::Devices;
 use crate::geometry::Hull;
 use crate::hydrostatics::Pose;
 use crate::units::G;
@@ -476,7 +478,9 @@ impl Load for ViscousRoll {
     }
 }
 
-/// The ship's loads of [`MotionModel`], summed in this order.
+/// The ship's loads of [`MotionModel`], summed in this order, the anti-rolling devices of the
+/// ship file last ([`crate::devices::Devices`]: the tank's fluid angle is the first own degree
+/// of freedom, the fin angle the state after the speed terms').
 #[derive(Debug, Clone)]
 pub struct ShipLoads<'a> {
     /// Froude-Krylov + hydrostatics.
@@ -489,6 +493,8 @@ pub struct ShipLoads<'a> {
     pub speed: SpeedTerms,
     /// Viscous roll damping.
     pub viscous: ViscousRoll,
+    /// The anti-rolling devices simulated (tank, fins; Sec 1 [3.2.6]).
+    pub devices: Devices,
 }
 
 impl<'a> ShipLoads<'a> {
@@ -508,20 +514,28 @@ impl<'a> ShipLoads<'a> {
             radiation,
             speed,
             viscous: ViscousRoll(model.roll_damping),
+            devices: model.devices.load(model.strips.rho_kg_m3, model.speed_ms),
         }
     }
 }
 
 impl Load for ShipLoads<'_> {
     #[inline(always)]
+    fn n_dofs(&self) -> usize {
+        self.devices.n_dofs()
+    }
+    #[inline(always)]
     fn n_states(&self) -> usize {
-        self.radiation.n_states() + self.speed.n_states()
+        self.radiation.n_states() + self.speed.n_states() + self.devices.n_states()
     }
     fn add_mass(&self, slot: Slot, mass: &mut DMatrix<f64>) {
         self.radiation.add_mass(slot, mass);
+        self.devices.add_mass(slot, mass);
     }
     fn fastest_rate(&self) -> f64 {
-        self.radiation.fastest_rate()
+        self.radiation
+            .fastest_rate()
+            .max(self.devices.fastest_rate())
     }
     #[inline(always)]
     fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
@@ -532,5 +546,13 @@ impl Load for ShipLoads<'_> {
         self.speed
             .eval(stage, slot.after(&self.radiation), dy, force);
         self.viscous.eval(stage, slot, dy, force);
+        // The only own degrees of freedom are the devices' (slot.dof is theirs); their states
+        // follow the radiation's and the speed terms'.
+        self.devices.eval(
+            stage,
+            slot.after(&self.radiation).after(&self.speed),
+            dy,
+            force,
+        );
     }
 }

@@ -25,6 +25,7 @@
 
 use super::TimeDomainError;
 use crate::damping::LinearQuadratic;
+use crate::devices::DeviceModels;
 use crate::hydrodynamics::rao::{self, HydroSource, MassProperties, Waterplane};
 use crate::hydrodynamics::retardation::KernelOptions;
 use crate::hydrodynamics::sectional::{Frequency, SectionSolution};
@@ -264,6 +265,9 @@ pub struct MotionModel {
     pub section_solutions: Vec<Vec<SectionSolution>>,
     /// The radiation coefficients the kernels were computed from (zero speed).
     pub radiation: RadiationCoefficients,
+    /// The anti-rolling devices simulated with the ship (Sec 1 [3.2.6], [`crate::devices`]):
+    /// they are in the ship's loads ([`super::loads::ShipLoads`]) of every run.
+    pub devices: DeviceModels,
     /// Warnings collected on the way (damping range of validity, fits above target…).
     pub warnings: Vec<String>,
 }
@@ -346,13 +350,15 @@ impl MotionModel {
             t.elapsed().as_secs_f64()
         );
         let mut warnings: Vec<String> = roll_inertia.warning.iter().cloned().collect();
-        for d in &ship.file.anti_rolling {
-            // Sec 1 [3.2.6]: only the device's GM loss (in the condition's KG) is modelled.
+        for d in ship.file.anti_rolling.iter().filter(|d| !d.is_modelled()) {
+            // Sec 1 [3.2.6]: a device without a model table is its GM loss (in KG) only.
             warnings.push(format!(
-                "anti-rolling device {:?} ({}): its GM loss ({} m) is in the conditions, its \
-                 dynamics (tank flow, fin lift) are not modelled in the time domain \
-                 (Sec 1 [3.2.6])",
-                d.kind, d.description, d.gm_loss_m
+                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
+                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
+                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
+                d.kind,
+                d.description,
+                d.gm_loss_m.unwrap_or(0.0)
             ));
         }
         let mut filters = Vec::new();
@@ -414,6 +420,7 @@ impl MotionModel {
             diffraction_omegas: omegas,
             section_solutions,
             radiation,
+            devices: DeviceModels::new(ship, cond),
             warnings,
         };
         model.set_speed(ship, cond, speed_ms, opts)?;

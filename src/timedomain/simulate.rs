@@ -418,6 +418,7 @@ impl<'a, L: Load> Simulator<'a, L> {
             let t = step as f64 * dt;
             if step >= ramp_steps && (step - ramp_steps).is_multiple_of(every as u64) {
                 observer.observe(y[0], y[1], y[2]);
+                observer.observe_state(&y);
             }
             let j = 2 * step;
             input.sample(j + 1, &mut w[1], &mut g[1], &mut d[1]);
@@ -515,6 +516,10 @@ pub trait Observer {
     /// One sample: heave of G from the equilibrium (m, up), roll (rad, starboard down), pitch
     /// from the equilibrium trim (rad, bow down).
     fn observe(&mut self, heave_m: f64, roll_rad: f64, pitch_rad: f64);
+    /// The whole state at the same sample (layout of [`super::loads`]: the loads' own
+    /// coordinates, such as a tank's fluid angle, and first-order states, such as a fin
+    /// angle); ignored unless an observer needs it.
+    fn observe_state(&mut self, _y: &[f64]) {}
 }
 
 impl Observer for Record {
