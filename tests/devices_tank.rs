@@ -15,7 +15,7 @@ use paroll::ship::{AntiRollingDevice, DeviceKind, FlumeTankConfig, Ship, UTubeTa
 use paroll::timedomain::input::WaveInput;
 use paroll::timedomain::model::{ModelOptions, MotionModel, RollDampingChoice};
 use paroll::timedomain::restoring::SectionRestoring;
-use paroll::timedomain::simulate::{Observer, SimulationOptions, Simulator};
+use paroll::timedomain::simulate::{Observer, RunStatus, SimulationOptions, Simulator};
 use paroll::units::G;
 use paroll::waves::{EncounterComponent, EncounterField};
 use std::f64::consts::PI;
@@ -288,8 +288,9 @@ fn the_coupled_roll_period_is_that_of_the_frequency_dependent_tank_moment() {
 
 /// The steady roll amplitude (largest |φ| of the last `tail_s`) in regular head waves of
 /// amplitude `amp` at frequency `omega`, zero speed, of the App 3 condition of `ship_file`
-/// prepared as every command prepares it (`PreparedCondition::simulators`).
-fn app3_steady_roll(ship: &Ship, omega: f64, amp: f64, tail_s: f64) -> (f64, usize) {
+/// prepared as every command prepares it (`PreparedCondition::simulators`), the number of
+/// degrees of freedom, and the largest |τ| of the tank's fluid over the run (0 without).
+fn app3_steady_roll(ship: &Ship, omega: f64, amp: f64, tail_s: f64) -> (f64, usize, f64) {
     let conds = ship.conditions().unwrap();
     let cond = conds.iter().find(|c| c.name == "App 3 condition").unwrap();
     let rest = SectionRestoring::new(&ship.hull, 60, ship.rho()).unwrap();
@@ -318,13 +319,26 @@ fn app3_steady_roll(ship: &Ship, omega: f64, amp: f64, tail_s: f64) -> (f64, usi
     let mut input = prep
         .wave_input(&regular_head(omega, 0.0), 0, sopts.dt_s)
         .unwrap();
-    let rec = sims[0].run(&mut input, amp, &sopts).unwrap();
-    assert!(rec.capsized_at_s.is_none());
+    let mut obs = Dof {
+        dof: 3,
+        roll: vec![],
+        q: vec![],
+    };
+    let out = sims[0]
+        .run_observed(&mut input, amp, &sopts, &mut obs)
+        .unwrap();
+    assert_eq!(out.status, RunStatus::Completed);
     let n = (tail_s / sopts.dt_s) as usize;
-    let tail = &rec.roll_rad[rec.roll_rad.len() - n..];
+    let tail = &obs.roll[obs.roll.len() - n..];
+    let tau_max = if sims[0].n_dofs() > 3 {
+        obs.q.iter().fold(0.0f64, |m, r| m.max(r.abs()))
+    } else {
+        0.0
+    };
     (
         tail.iter().fold(0.0f64, |m, r| m.max(r.abs())),
         sims[0].n_dofs(),
+        tau_max,
     )
 }
 
@@ -360,14 +374,14 @@ fn a_tuned_u_tube_reduces_parametric_roll_on_the_app3_ship_more_than_a_detuned_o
     let omega = 2.0 * 2.0 * PI / 25.1;
     let amp = 3.0;
     let started = std::time::Instant::now();
-    let (a0, n0) = app3_steady_roll(&plain, omega, amp, 600.0);
+    let (a0, n0, _) = app3_steady_roll(&plain, omega, amp, 600.0);
     eprintln!(
         "App 3 without a tank: steady roll {:.2}° ({:.1} s)",
         a0.to_degrees(),
         started.elapsed().as_secs_f64()
     );
-    let (a1, n1) = app3_steady_roll(&tuned, omega, amp, 600.0);
-    let (a2, _) = app3_steady_roll(&detuned, omega, amp, 600.0);
+    let (a1, n1, tau1) = app3_steady_roll(&tuned, omega, amp, 600.0);
+    let (a2, _, tau2) = app3_steady_roll(&detuned, omega, amp, 600.0);
     let dt = TankModel::UTube(UTube {
         config: detuned.file.anti_rolling[0].u_tube.clone().unwrap(),
     })
@@ -384,7 +398,14 @@ fn a_tuned_u_tube_reduces_parametric_roll_on_the_app3_ship_more_than_a_detuned_o
         100.0 * (1.0 - a2 / a0),
         started.elapsed().as_secs_f64()
     );
+    eprintln!(
+        "largest fluid angle: tuned {:.2}°, detuned {:.2}°; the geometry allows {:.2}°",
+        tau1.to_degrees(),
+        tau2.to_degrees(),
+        coeffs.tau_max_rad.to_degrees()
+    );
     assert_eq!((n0, n1), (3, 4), "the tank is in the prepared simulators");
+    assert!(tau1 < coeffs.tau_max_rad, "the tuned tank stays within its geometry");
     assert!(
         a0 > 10f64.to_radians(),
         "parametric roll without the tank: {a0}"
