@@ -54,5 +54,8 @@ fn check_names_the_devices_of_the_notation() {
     let d = v["notation_devices"][0].as_str().unwrap();
     assert!(d.contains("U-tube tank, simulated"), "{d}");
     let text = paroll(&["check", "--ship", SHIP]);
-    assert!(text.contains("PaRoll2 device: anti_rolling[0] Tank"), "{text}");
+    assert!(
+        text.contains("PaRoll2 device: anti_rolling[0] Tank"),
+        "{text}"
+    );
 }

@@ -346,7 +346,9 @@ fn app3_steady_roll(ship: &Ship, omega: f64, amp: f64, tail_s: f64) -> (f64, usi
 /// ωe = 2ωφ (λ = 246 m ≈ L) at zero speed, wave damping only: parametric roll builds up without
 /// a tank; the tank of config/nr667-app3-tank.toml (fluid period tuned to 25.1 s) cuts the
 /// steady amplitude (last 600 s of 1800 s) by more than half, and the same tank detuned by its
-/// duct (a 2.0 m duct: fluid period 13.3 s, the same quasi-static GM loss) cuts it less.
+/// duct (0.306 m: fluid period 32.7 s = 1.3·Tθ, the same quasi-static GM loss) cuts it by less
+/// than half as much. Both tanks stay within their geometry (|τ| below a reservoir running
+/// empty), so both results are inside the model.
 #[test]
 fn a_tuned_u_tube_reduces_parametric_roll_on_the_app3_ship_more_than_a_detuned_one() {
     let plain = Ship::load(Path::new("config/nr667-app3.toml")).unwrap();
@@ -370,7 +372,7 @@ fn a_tuned_u_tube_reduces_parametric_roll_on_the_app3_ship_more_than_a_detuned_o
         .u_tube
         .as_mut()
         .unwrap()
-        .duct_height_m = 2.0;
+        .duct_height_m = 0.306;
     let omega = 2.0 * 2.0 * PI / 25.1;
     let amp = 3.0;
     let started = std::time::Instant::now();
@@ -405,11 +407,21 @@ fn a_tuned_u_tube_reduces_parametric_roll_on_the_app3_ship_more_than_a_detuned_o
         coeffs.tau_max_rad.to_degrees()
     );
     assert_eq!((n0, n1), (3, 4), "the tank is in the prepared simulators");
-    assert!(tau1 < coeffs.tau_max_rad, "the tuned tank stays within its geometry");
+    assert!(
+        tau1 < coeffs.tau_max_rad,
+        "the tuned tank stays within its geometry"
+    );
+    assert!(
+        tau2 < dt.tau_max_rad,
+        "the detuned tank stays within its geometry"
+    );
     assert!(
         a0 > 10f64.to_radians(),
         "parametric roll without the tank: {a0}"
     );
     assert!(a1 < 0.5 * a0, "tuned: {a1} vs {a0}");
-    assert!(a2 > a1, "detuned {a2}, tuned {a1}, none {a0}");
+    assert!(
+        a2 < a0 && 1.0 - a2 / a0 < 0.5 * (1.0 - a1 / a0),
+        "detuned {a2}, tuned {a1}, none {a0}"
+    );
 }

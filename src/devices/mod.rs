@@ -72,6 +72,9 @@
 //! of effective gravity with heave acceleration, the tank emptying a reservoir (|τ| beyond
 //! [`TankCoefficients::tau_max_rad`], reported by [`Devices::tank_limit_exceeded`]).
 //!
+//! The operating guidance of a tank (the filling level by loading condition and roll period,
+//! Sec 1 [3.2.6]) is in [`guidance`].
+//!
 //! ## Fins
 //!
 //! Each fin gives the lift L = ½·ρ·U²·A·C_Lα·α_e with α_e = α − atan(r·φ̇/U) (the fin's own
@@ -81,6 +84,8 @@
 //! time constant T_a whose rate is limited to ±α̇_max: α̇ = clamp((α_c − α)/T_a, ±α̇_max).
 //! At U = 0 there is no lift and no moment. U is the model's speed
 //! ([`crate::timedomain::model::MotionModel::speed_ms`]).
+
+pub mod guidance;
 
 use crate::ship::{
     AntiRollingDevice, Condition, FinsConfig, FlumeTankConfig, Ship, UTubeTankConfig,

@@ -22,6 +22,9 @@
 //!   causal kernel); their effect on the pitch RAO is measured in the tests.
 //! * B_v: viscous roll damping, linear + quadratic (Sec 1 [3.2.5]), the wave part being in K₄₄
 //!   already (not counted twice, App 2 [3.3.3]).
+//! * The anti-rolling devices of the ship file with a model table (Sec 1 [3.2.6]): a tank's
+//!   fluid angle as a further degree of freedom coupled to roll, fins with their fin angle
+//!   ([`crate::devices`], kept in [`MotionModel::devices`], in the ship's loads of every run).
 
 use super::TimeDomainError;
 use crate::damping::LinearQuadratic;
