@@ -22,6 +22,9 @@
 //!   causal kernel); their effect on the pitch RAO is measured in the tests.
 //! * B_v: viscous roll damping, linear + quadratic (Sec 1 [3.2.5]), the wave part being in K₄₄
 //!   already (not counted twice, App 2 [3.3.3]).
+//! * The anti-rolling devices of the ship file with a model table (Sec 1 [3.2.6]): a tank's
+//!   fluid angle as a further degree of freedom coupled to roll, fins with their fin angle
+//!   ([`crate::devices`], kept in [`MotionModel::devices`], in the ship's loads of every run).
 //!
 //! **Given coefficients** (`[hydrodynamics] model = "given"` of the ship file, for quick studies
 //! and comparison with other codes; docs/timedomain.md): A∞ is the given constant A, there are
@@ -32,6 +35,7 @@
 
 use super::TimeDomainError;
 use crate::damping::LinearQuadratic;
+use crate::devices::DeviceModels;
 use crate::hydrodynamics::rao::{self, HydroSource, MassProperties, Waterplane};
 use crate::hydrodynamics::retardation::KernelOptions;
 use crate::hydrodynamics::sectional::{Frequency, SectionSolution};
@@ -413,6 +417,9 @@ pub struct MotionModel {
     pub section_solutions: Vec<Vec<SectionSolution>>,
     /// The radiation coefficients the kernels were computed from (zero speed).
     pub radiation: RadiationCoefficients,
+    /// The anti-rolling devices simulated with the ship (Sec 1 [3.2.6], [`crate::devices`]):
+    /// they are in the ship's loads ([`super::loads::ShipLoads`]) of every run.
+    pub devices: DeviceModels,
     /// Warnings collected on the way (damping range of validity, fits above target…).
     pub warnings: Vec<String>,
     /// Which hydrodynamics are in the model (`[hydrodynamics]`); in given mode the
@@ -501,13 +508,15 @@ impl MotionModel {
             t.elapsed().as_secs_f64()
         );
         let mut warnings: Vec<String> = roll_inertia.warning.iter().cloned().collect();
-        for d in &ship.file.anti_rolling {
-            // Sec 1 [3.2.6]: only the device's GM loss (in the condition's KG) is modelled.
+        for d in ship.file.anti_rolling.iter().filter(|d| !d.is_modelled()) {
+            // Sec 1 [3.2.6]: a device without a model table is its GM loss (in KG) only.
             warnings.push(format!(
-                "anti-rolling device {:?} ({}): its GM loss ({} m) is in the conditions, its \
-                 dynamics (tank flow, fin lift) are not modelled in the time domain \
-                 (Sec 1 [3.2.6])",
-                d.kind, d.description, d.gm_loss_m
+                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
+                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
+                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
+                d.kind,
+                d.description,
+                d.gm_loss_m.unwrap_or(0.0)
             ));
         }
         let mut filters = Vec::new();
@@ -569,6 +578,7 @@ impl MotionModel {
             diffraction_omegas: omegas,
             section_solutions,
             radiation,
+            devices: DeviceModels::new(ship, cond),
             warnings,
             hydrodynamics: HydrodynamicsReport::of(&ship.file.hydrodynamics),
         };
@@ -632,12 +642,15 @@ impl MotionModel {
                     .into(),
             );
         }
-        for d in &ship.file.anti_rolling {
+        for d in ship.file.anti_rolling.iter().filter(|d| !d.is_modelled()) {
+            // Sec 1 [3.2.6]: a device without a model table is its GM loss (in KG) only.
             warnings.push(format!(
-                "anti-rolling device {:?} ({}): its GM loss ({} m) is in the conditions, its \
-                 dynamics (tank flow, fin lift) are not modelled in the time domain \
-                 (Sec 1 [3.2.6])",
-                d.kind, d.description, d.gm_loss_m
+                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
+                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
+                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
+                d.kind,
+                d.description,
+                d.gm_loss_m.unwrap_or(0.0)
             ));
         }
         let mass = cond.displacement_t * 1000.0;
@@ -684,6 +697,7 @@ impl MotionModel {
             diffraction_omegas: Vec::new(),
             section_solutions: Vec::new(),
             radiation,
+            devices: DeviceModels::new(ship, cond),
             warnings,
             hydrodynamics,
         };
