@@ -6,7 +6,8 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use paroll::hydrostatics::Pose;
 use paroll::ship::Ship;
-use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+use paroll::timedomain::restoring::{PanelRestoring, PanelSea, SectionRestoring, StationWave};
+use paroll::waves::{EncounterField, Realization, WaveSpec};
 use std::f64::consts::PI;
 use std::hint::black_box;
 use std::path::Path;
@@ -51,6 +52,34 @@ fn bench(c: &mut Criterion) {
     let pose = Pose::from_draft(12.0, 131.0, 0.5f64.to_radians(), 10f64.to_radians());
     g.bench_function("load_calm_app3_20_stations_heel_10", |b| {
         b.iter(|| model20.load_calm(black_box(&pose)))
+    });
+    // The panel reference (`--restoring panels`): the whole load on the default 2 000-panel
+    // mesh in an NR 667 sea of 200 components, and its kernel alone (the head sums at 1 000
+    // points, half of them below the calm level).
+    let panels = PanelRestoring::new(&ship.hull, 2000, ship.rho()).expect("panels");
+    let real = Realization::generate(&WaveSpec::nr667(10.0).expect("spec"), 667, 0).expect("sea");
+    let field = EncounterField::new(&real, 165f64.to_radians(), 5.0).expect("field");
+    let sea = PanelSea::new(&field.components);
+    g.bench_function("panel_load_app3_2000_panels_200_components", |b| {
+        b.iter(|| panels.load(black_box(&pose), &sea, 5.0, black_box(100.0)))
+    });
+    let n = 1000;
+    let xs: Vec<f64> = (0..n).map(|i| 262.0 * i as f64 / n as f64).collect();
+    let ys: Vec<f64> = (0..n)
+        .map(|i| 20.0 * ((i % 7) as f64 / 7.0 - 0.5))
+        .collect();
+    let zs: Vec<f64> = (0..n)
+        .map(|i| {
+            if i < n / 2 {
+                0.0
+            } else {
+                -12.0 * (i - n / 2) as f64 / n as f64
+            }
+        })
+        .collect();
+    let mut head = vec![0.0; n];
+    g.bench_function("panel_head_sums_1000_points_200_components", |b| {
+        b.iter(|| sea.heads(black_box(100.0), &xs, &ys, &zs, &mut head))
     });
     g.finish();
 }

@@ -26,7 +26,7 @@ use crate::database::{
 use crate::rules::criterion::roll_criterion;
 use crate::ship::Ship;
 use crate::timedomain::TimeDomainError;
-use crate::timedomain::restoring::SectionRestoring;
+use crate::timedomain::restoring::RestoringModel;
 use crate::timedomain::simulate::Simulator;
 use crate::waves::{Realization, WaveSpec};
 use rayon::prelude::*;
@@ -384,7 +384,7 @@ pub fn build_database(
     let expected: f64 = pending.iter().map(|b| grid.block_cost_hours(b)).sum();
     progress.start(pending.len(), mine.len() - pending.len(), expected);
     let opts = &grid.options;
-    let restoring = SectionRestoring::new(&ship.hull, opts.stations, ship.rho())
+    let restoring = RestoringModel::new(&ship.hull, &opts.restoring, ship.rho())
         .map_err(TimeDomainError::from)?;
     // Models of the conditions with work left (seconds each), in parallel.
     let needed: Vec<bool> = (0..grid.conditions.len())

@@ -17,6 +17,7 @@ use super::grid_steps;
 use crate::ranges;
 use crate::rules::loading;
 use crate::ship::{Condition, Ship};
+use crate::timedomain::restoring::{RestoringMethod, RestoringOptions};
 use crate::timedomain::simulate::SimulationOptions;
 use crate::waves::PM_TP_OVER_TZ;
 use crate::waves::seastates::NR667_CONTOUR;
@@ -193,6 +194,10 @@ pub struct SimulationConfig {
     pub capsize_heel_deg: f64,
     /// Sections of the restoring model.
     pub stations: usize,
+    /// The restoring: "sections" (fast, default) or "panels" (the reference, App 2 [3.2.3]).
+    pub restoring: RestoringMethod,
+    /// Panels of the reference mesh (with `restoring = "panels"`).
+    pub mesh_panels: usize,
 }
 
 impl Default for SimulationConfig {
@@ -204,6 +209,8 @@ impl Default for SimulationConfig {
             initial_heel_deg: s.initial_heel_rad.to_degrees(),
             capsize_heel_deg: s.capsize_heel_rad.to_degrees(),
             stations: 40,
+            restoring: RestoringMethod::Sections,
+            mesh_panels: RestoringOptions::default().mesh_panels,
         }
     }
 }
@@ -465,6 +472,7 @@ impl Grid {
             "deg",
         )?;
         ranges::STATIONS.check("simulation.stations", sc.stations as u64)?;
+        ranges::MESH_PANELS.check("simulation.mesh_panels", sc.mesh_panels as u64)?;
         let mut options = AssessmentOptions::nr667(vmax);
         options.headings_deg = grid_steps(180.0, hstep);
         options.speeds_kn = grid_steps(vmax, vstep);
@@ -478,7 +486,11 @@ impl Grid {
             record_every: 1,
             capsize_heel_rad: capsize.to_radians(),
         };
-        options.stations = sc.stations;
+        options.restoring = RestoringOptions {
+            method: sc.restoring,
+            stations: sc.stations,
+            mesh_panels: sc.mesh_panels,
+        };
         options.reductions = c.reductions;
         let grid = Grid {
             conditions,

@@ -27,7 +27,7 @@ use crate::ship::{Condition, Ship};
 use crate::statistics;
 use crate::timedomain::TimeDomainError;
 use crate::timedomain::model::ModelOptions;
-use crate::timedomain::restoring::SectionRestoring;
+use crate::timedomain::restoring::{RestoringModel, RestoringOptions};
 use crate::timedomain::simulate::SimulationOptions;
 use crate::waves::{Realization, WaveSpec};
 use rayon::prelude::*;
@@ -48,8 +48,8 @@ pub struct AssessmentOptions {
     pub simulation: SimulationOptions,
     /// Model options.
     pub model: ModelOptions,
-    /// Sections of the restoring model.
-    pub stations: usize,
+    /// The restoring model: sections (and their count) or the panel reference.
+    pub restoring: RestoringOptions,
     /// Apply the reductions of Sec 1 [3.2.7] (skip the Hs levels they settle).
     pub reductions: bool,
 }
@@ -65,7 +65,7 @@ impl AssessmentOptions {
             seed: 667,
             simulation: SimulationOptions::default(),
             model: ModelOptions::default(),
-            stations: 40,
+            restoring: RestoringOptions::default(),
             reductions: true,
         }
     }
@@ -170,7 +170,7 @@ pub fn assess(
     let reals: Vec<Realization> = (0..opts.realizations)
         .map(|i| Realization::generate(&spec, opts.seed, i))
         .collect::<Result<_, _>>()?;
-    let restoring = SectionRestoring::new(&ship.hull, opts.stations, ship.rho())?;
+    let restoring = RestoringModel::new(&ship.hull, &opts.restoring, ship.rho())?;
     let prep = PreparedCondition::new(ship, cond, &restoring, &opts.speeds_kn, &opts.model)?;
     let sims = prep.simulators()?;
     let jobs: Vec<(usize, usize)> = (0..opts.speeds_kn.len())

@@ -18,7 +18,7 @@ use crate::ship::{Condition, Ship};
 use crate::timedomain::TimeDomainError;
 use crate::timedomain::input::WaveInput;
 use crate::timedomain::model::{ModelOptions, MotionModel};
-use crate::timedomain::restoring::SectionRestoring;
+use crate::timedomain::restoring::RestoringRef;
 use crate::timedomain::simulate::{Observer, RunOutcome, SimulationOptions, Simulator};
 use crate::units::kn_to_ms;
 use crate::waves::{EncounterField, Realization, WaveSpec};
@@ -47,8 +47,9 @@ pub struct PreparedCondition<'s> {
     pub ship: &'s Ship,
     /// The loading condition.
     pub condition: Condition,
-    /// The sectional restoring model of the hull (shared by all conditions of the ship).
-    pub restoring: &'s SectionRestoring,
+    /// The restoring model of the hull, sections or panels (shared by all conditions of the
+    /// ship).
+    pub restoring: RestoringRef<'s>,
     /// The speeds prepared, kn.
     pub speeds_kn: Vec<f64>,
     models: Vec<MotionModel>,
@@ -56,11 +57,13 @@ pub struct PreparedCondition<'s> {
 
 impl<'s> PreparedCondition<'s> {
     /// Builds the motion model of `condition` once and derives one per speed of `speeds_kn`
-    /// (kn, at least one).
+    /// (kn, at least one), for the restoring `restoring` (a
+    /// [`crate::timedomain::restoring::SectionRestoring`] or a
+    /// [`crate::timedomain::restoring::RestoringModel`]).
     pub fn new(
         ship: &'s Ship,
         condition: &Condition,
-        restoring: &'s SectionRestoring,
+        restoring: impl Into<RestoringRef<'s>>,
         speeds_kn: &[f64],
         options: &ModelOptions,
     ) -> Result<PreparedCondition<'s>, TimeDomainError> {
@@ -82,7 +85,7 @@ impl<'s> PreparedCondition<'s> {
         Ok(PreparedCondition {
             ship,
             condition: condition.clone(),
-            restoring,
+            restoring: restoring.into(),
             speeds_kn: speeds_kn.to_vec(),
             models,
         })
@@ -123,7 +126,7 @@ impl<'s> PreparedCondition<'s> {
         WaveInput::new(
             field,
             &self.models[v],
-            self.restoring,
+            self.restoring.sections(),
             &self.condition.pose,
             dt_s,
         )

@@ -12,8 +12,10 @@ use paroll::ranges;
 use paroll::rules::loading;
 use paroll::ship::Ship;
 use paroll::timedomain::model::ModelOptions;
-use paroll::timedomain::restoring::{SectionRestoring, StationWave};
-use paroll::timedomain::simulate::SimulationOptions;
+use paroll::timedomain::restoring::{
+    RestoringMethod, RestoringModel, RestoringOptions, SectionRestoring, StationWave,
+};
+use paroll::timedomain::simulate::{SimulationOptions, Simulator};
 use paroll::waves::{Realization, SeaStateGrid, WaveSpec};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -48,6 +50,13 @@ pub struct BenchArgs {
     /// Sections of the restoring model.
     #[arg(long, default_value_t = 40)]
     pub stations: usize,
+    /// Panels of the panel reference's mesh (`--restoring panels`), timed beside the sections.
+    #[arg(long = "mesh-panels", default_value_t = RestoringOptions::default().mesh_panels)]
+    pub mesh_panels: usize,
+    /// Simulated time of the panel reference, s (it is far slower; 0 skips it). The same sea,
+    /// the same start: its cost per hour is scaled from this.
+    #[arg(long = "panel-duration-s", default_value_t = 300.0)]
+    pub panel_duration_s: f64,
     /// Also run a small real `build-db` (this condition, this Tz, all its Hs levels, headings by
     /// 45°, speeds by 10 kn, 2 realizations of `--db-duration-s`) and project its
     /// realization-hours per core-second onto the full default grid on a 64-core node.
@@ -124,6 +133,19 @@ fn bench_build_db(
     })
 }
 
+/// The panel reference timed on the same case (`--restoring panels`).
+#[derive(Debug, serde::Serialize)]
+struct PanelBench {
+    mesh_panels: usize,
+    hull_panels: usize,
+    simulated_s: f64,
+    restoring_load_us: f64,
+    total_s_per_hour: f64,
+    real_time_factor: f64,
+    /// Cost of the panel path over the sectional one, per simulated hour.
+    ratio_to_sections: f64,
+}
+
 #[derive(Debug, serde::Serialize)]
 struct BenchReport {
     ship: String,
@@ -141,6 +163,7 @@ struct BenchReport {
     database_core_hours: f64,
     threads: usize,
     database_wall_hours_here: f64,
+    panels: Option<PanelBench>,
     build_db: Option<BuildDbBench>,
 }
 
@@ -159,6 +182,10 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
         ranges::MAX_TIME_STEPS,
     )?;
     ranges::STATIONS.check("--stations", args.stations as u64)?;
+    ranges::MESH_PANELS.check("--mesh-panels", args.mesh_panels as u64)?;
+    if args.panel_duration_s != 0.0 {
+        ranges::DURATION_S.check("--panel-duration-s", args.panel_duration_s)?;
+    }
     let ship = Ship::load(&args.ship)?;
     let cond = pick_condition(&ship, args.condition.as_deref())?;
     let t = Instant::now();
@@ -218,6 +245,57 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
     let speeds = (ship.file.particulars.service_speed_kn / 5.0).ceil() as usize + 1;
     let hours = (conditions * seas * 13 * speeds * 20) as f64;
     let threads = rayon::current_num_threads();
+    let panels = if args.panel_duration_s > 0.0 {
+        let t = Instant::now();
+        let model = RestoringModel::new(
+            &ship.hull,
+            &RestoringOptions {
+                method: RestoringMethod::Panels,
+                stations: args.stations,
+                mesh_panels: args.mesh_panels,
+            },
+            ship.rho(),
+        )?;
+        let sim = Simulator::new(prep.model(0), &model, &ship.hull, &cond.pose)?;
+        let built_s = t.elapsed().as_secs_f64();
+        let reference = model
+            .panels
+            .as_ref()
+            .ok_or_else(|| anyhow::anyhow!("the panel reference was not built"))?;
+        let comps = input.components().clone();
+        let reps = 50;
+        let t = Instant::now();
+        for _ in 0..reps {
+            std::hint::black_box(reference.load(
+                std::hint::black_box(&pose),
+                &comps,
+                args.hs_m,
+                100.0,
+            ));
+        }
+        let load_us = t.elapsed().as_secs_f64() / reps as f64 * 1e6;
+        let popts = SimulationOptions {
+            duration_s: args.panel_duration_s,
+            ..opts
+        };
+        let t = Instant::now();
+        let rec = sim.run(&mut input, args.hs_m, &popts)?;
+        let run_s = t.elapsed().as_secs_f64();
+        let simulated = rec.roll_rad.len() as f64 * rec.dt_s + rec.ramp_s;
+        let per_hour = run_s * 3600.0 / simulated;
+        tracing::info!(built_s, "panel reference timed");
+        Some(PanelBench {
+            mesh_panels: reference.n_panels(),
+            hull_panels: reference.n_full_panels(),
+            simulated_s: simulated,
+            restoring_load_us: load_us,
+            total_s_per_hour: per_hour,
+            real_time_factor: 3600.0 / per_hour,
+            ratio_to_sections: per_hour / total,
+        })
+    } else {
+        None
+    };
     let report = BenchReport {
         ship: ship.file.ship.name.clone(),
         condition: cond.name.clone(),
@@ -234,6 +312,7 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
         database_core_hours: hours * total / 3600.0,
         threads,
         database_wall_hours_here: hours * total / 3600.0 / threads as f64,
+        panels,
         build_db: if args.build_db {
             Some(bench_build_db(&ship, &cond, args)?)
         } else {
@@ -259,6 +338,18 @@ pub fn run(args: &BenchArgs, out: &Output) -> anyhow::Result<()> {
             report.total_s_per_hour,
             report.real_time_factor
         );
+        if let Some(p) = &report.panels {
+            println!(
+                "  panel reference ({} panels, coarsened from {}; {:.0} s simulated): restoring load {:.0} µs; {:.2} s per realization-hour ({:.0}× real time) = {:.0}× the sections",
+                p.mesh_panels,
+                p.hull_panels,
+                p.simulated_s,
+                p.restoring_load_us,
+                p.total_s_per_hour,
+                p.real_time_factor,
+                p.ratio_to_sections
+            );
+        }
         println!(
             "  NR 667 database ({conditions} conditions × {seas} sea states × 13 headings × {speeds} speeds × 20): {:.0} realization-hours = {:.0} core-hours; {:.1} h on the {} threads here (before the Sec 1 [3.2.7] reductions and the reuse of the synthesis over Hs)",
             report.database_realization_hours,

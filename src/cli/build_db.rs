@@ -70,6 +70,9 @@ pub struct BuildDbArgs {
     /// Record length, s (Sec 1 [3.3.2]: at least 3600).
     #[arg(long = "duration-s")]
     pub duration_s: Option<f64>,
+    /// The restoring model (over the assessment file's `[simulation]`).
+    #[command(flatten)]
+    pub restoring: super::RestoringArgs,
     /// No progress bar on stderr.
     #[arg(long)]
     pub quiet: bool,
@@ -149,6 +152,15 @@ fn config(args: &BuildDbArgs) -> anyhow::Result<AssessmentConfig> {
     }
     if let Some(n) = args.realizations {
         c.realizations.count = n;
+    }
+    if let Some(m) = args.restoring.restoring {
+        c.simulation.restoring = m;
+    }
+    if let Some(n) = args.restoring.stations {
+        c.simulation.stations = n;
+    }
+    if let Some(n) = args.restoring.mesh_panels {
+        c.simulation.mesh_panels = n;
     }
     if let Some(d) = args.duration_s {
         c.realizations.duration_s = d;
@@ -254,6 +266,7 @@ pub fn run(args: &BuildDbArgs, out: &Output) -> anyhow::Result<()> {
     ranges::SPEED_STEP_KN.check_opt("--speed-step-kn", args.speed_step_kn)?;
     ranges::SPEED_KN.check_opt("--max-speed-kn", args.max_speed_kn)?;
     ranges::DURATION_S.check_opt("--duration-s", args.duration_s)?;
+    args.restoring.options()?;
     if let Some(n) = args.realizations {
         ranges::REALIZATIONS.check("--realizations", u64::from(n))?;
     }

@@ -62,6 +62,61 @@ impl PeriodArgs {
     }
 }
 
+/// The restoring model of the time-domain commands (NR 667 Sec 1 [3.1.2], App 2 [3.2.3]):
+/// sections (fast) or the panel reference, the stations and the reference mesh's panel count.
+/// Unset options keep the value of the assessment file (build-db) or the default.
+#[derive(Debug, Clone, Copy, Default, clap::Args)]
+pub struct RestoringArgs {
+    /// Froude-Krylov + hydrostatic integration: `sections` (planar head per station, fast) or
+    /// `panels` (every wave component at every vertex of the wet panels, the reference)
+    /// [default: sections].
+    #[arg(long, value_parser = parse_restoring)]
+    pub restoring: Option<paroll::timedomain::restoring::RestoringMethod>,
+    /// Sections of the restoring model (also the stations of the wave input) [default: 40].
+    #[arg(long)]
+    pub stations: Option<usize>,
+    /// Panels of the reference mesh with `--restoring panels` (the hull's mesh coarsened to
+    /// about this many; the cost is linear in it) [default: 2000].
+    #[arg(long = "mesh-panels")]
+    pub mesh_panels: Option<usize>,
+}
+
+fn parse_restoring(s: &str) -> Result<paroll::timedomain::restoring::RestoringMethod, String> {
+    use paroll::timedomain::restoring::RestoringMethod;
+    match s {
+        "sections" => Ok(RestoringMethod::Sections),
+        "panels" => Ok(RestoringMethod::Panels),
+        _ => Err(format!("expected `sections` or `panels`, got `{s}`")),
+    }
+}
+
+impl RestoringArgs {
+    /// `base` with the options given applied, each checked against its range.
+    pub fn apply(
+        &self,
+        base: paroll::timedomain::restoring::RestoringOptions,
+    ) -> anyhow::Result<paroll::timedomain::restoring::RestoringOptions> {
+        let mut o = base;
+        if let Some(m) = self.restoring {
+            o.method = m;
+        }
+        if let Some(n) = self.stations {
+            ranges::STATIONS.check("--stations", n as u64)?;
+            o.stations = n;
+        }
+        if let Some(n) = self.mesh_panels {
+            ranges::MESH_PANELS.check("--mesh-panels", n as u64)?;
+            o.mesh_panels = n;
+        }
+        Ok(o)
+    }
+
+    /// The options given over the defaults.
+    pub fn options(&self) -> anyhow::Result<paroll::timedomain::restoring::RestoringOptions> {
+        self.apply(Default::default())
+    }
+}
+
 /// `s` with its control characters escaped (`\n`, `\u{1b}` …), for names from files or the
 /// command line printed on a terminal: a ship or condition name cannot move the cursor or
 /// recolour the screen.

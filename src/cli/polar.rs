@@ -51,6 +51,9 @@ pub struct PolarArgs {
     /// Time step, s.
     #[arg(long = "dt-s", default_value_t = 0.25)]
     pub dt_s: f64,
+    /// The restoring model.
+    #[command(flatten)]
+    pub restoring: super::RestoringArgs,
     /// Write the polar plot (SVG and PNG) into this folder.
     #[arg(long)]
     pub plot: Option<PathBuf>,
@@ -110,6 +113,7 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
     ranges::REALIZATIONS.check("--realizations", args.realizations as u64)?;
     ranges::DURATION_S.check("--duration-s", args.duration_s)?;
     ranges::DT_S.check("--dt-s", args.dt_s)?;
+    let restoring = args.restoring.options()?;
     ranges::check_count(
         "--duration-s / --dt-s",
         "time steps",
@@ -191,6 +195,7 @@ pub fn run(args: &PolarArgs, out: &Output) -> anyhow::Result<()> {
     opts.seed = args.seed;
     opts.simulation.duration_s = args.duration_s;
     opts.simulation.dt_s = args.dt_s;
+    opts.restoring = restoring;
     let crit = roll_criterion(&ship, &cond);
     let a = assessment::assess(&ship, &cond, &hs, tz, crit.limit_deg, &opts)?;
     warnings.extend(a.warnings.iter().cloned());

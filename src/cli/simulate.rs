@@ -11,7 +11,7 @@ use paroll::plots::{self, Figure, legend, padded_range, xy_chart};
 use paroll::ranges;
 use paroll::ship::Ship;
 use paroll::timedomain::model::ModelOptions;
-use paroll::timedomain::restoring::SectionRestoring;
+use paroll::timedomain::restoring::RestoringModel;
 use paroll::timedomain::simulate::{Record, SimulationOptions};
 use paroll::units::{G, kn_to_ms};
 use paroll::waves::{EncounterComponent, EncounterField, Realization, WaveSpec};
@@ -74,9 +74,9 @@ pub struct SimulateArgs {
     /// Initial heel (seed of the roll), deg.
     #[arg(long = "initial-heel-deg", default_value_t = 0.5)]
     pub initial_heel_deg: f64,
-    /// Number of sections of the restoring model.
-    #[arg(long, default_value_t = 40)]
-    pub stations: usize,
+    /// The restoring model.
+    #[command(flatten)]
+    pub restoring: super::RestoringArgs,
     /// Write the record (t, heave, roll, pitch) as CSV to this file.
     #[arg(long)]
     pub csv: Option<PathBuf>,
@@ -94,6 +94,8 @@ struct Summary {
     speed_kn: f64,
     heading_deg: f64,
     sea: String,
+    /// The restoring model: method, stations and (panels) the reference mesh's panel count.
+    restoring: RestoringReport,
     duration_s: f64,
     dt_s: f64,
     /// The ramp-in of the waves before the record's t = 0, s (not in the record; 0 for a
@@ -114,6 +116,44 @@ struct Summary {
     run_s: f64,
     real_time_factor: f64,
     warnings: Vec<String>,
+}
+
+/// What a report says of the restoring model (NR 667 Sec 1 [3.1.2]).
+#[derive(Debug, serde::Serialize)]
+pub struct RestoringReport {
+    /// "sections" or "panels".
+    pub method: &'static str,
+    /// Stations of the sectional model (the wave input's in both methods).
+    pub stations: usize,
+    /// Panels of the reference mesh and of the full hull mesh (panels only).
+    pub mesh_panels: Option<usize>,
+    /// Panels of the hull's own mesh the reference was coarsened from.
+    pub hull_panels: Option<usize>,
+}
+
+impl RestoringReport {
+    /// The report of `m`.
+    pub fn of(m: &RestoringModel) -> RestoringReport {
+        RestoringReport {
+            method: m.method().name(),
+            stations: m.sections.n_stations(),
+            mesh_panels: m.panels.as_ref().map(|p| p.n_panels()),
+            hull_panels: m.panels.as_ref().map(|p| p.n_full_panels()),
+        }
+    }
+}
+
+impl std::fmt::Display for RestoringReport {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match (self.mesh_panels, self.hull_panels) {
+            (Some(p), Some(h)) => write!(
+                f,
+                "panels, {p} on the wetted-hull mesh (coarsened from the hull's {h}), every wave component at every vertex; wave input at {} stations",
+                self.stations
+            ),
+            _ => write!(f, "sections, {} stations", self.stations),
+        }
+    }
 }
 
 /// The regular wave's frequency ω, rad/s, from the one of --wave-period-s, --wave-omega-rad-s
@@ -156,7 +196,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
         ranges::MAX_TIME_STEPS,
     )?;
     ranges::HEEL_DEG.check("--initial-heel-deg", args.initial_heel_deg)?;
-    ranges::STATIONS.check("--stations", args.stations as u64)?;
+    let restoring_opts = args.restoring.options()?;
     let regular = match args.wave_height_m {
         Some(h) => Some((
             ranges::WAVE_HEIGHT_M.check("--wave-height-m", h)?,
@@ -183,7 +223,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
     let speed = kn_to_ms(args.speed_kn);
     let beta = args.heading_deg.to_radians();
     let t0 = Instant::now();
-    let restoring = SectionRestoring::new(&ship.hull, args.stations, ship.rho())?;
+    let restoring = RestoringModel::new(&ship.hull, &restoring_opts, ship.rho())?;
     let prep = PreparedCondition::new(
         &ship,
         &cond,
@@ -259,6 +299,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
         speed_kn: args.speed_kn,
         heading_deg: args.heading_deg,
         sea,
+        restoring: RestoringReport::of(&restoring),
         duration_s: args.duration_s,
         dt_s: args.dt_s,
         ramp_s: rec.ramp_s,
@@ -297,6 +338,7 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
             summary.ship, summary.condition, summary.gm_m, args.speed_kn, args.heading_deg
         );
         println!("  sea: {}", summary.sea);
+        println!("  restoring: {}", summary.restoring);
         println!(
             "  natural roll period {:.2} s; record {} s at Δt {} s, t = 0 at the end of a {} s ramp",
             summary.natural_roll_period_s, args.duration_s, args.dt_s, summary.ramp_s

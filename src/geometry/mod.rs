@@ -342,4 +342,130 @@ impl Hull {
             .collect();
         Some(Section { x_m, points })
     }
+
+    /// The same hull on a coarser (or finer) panel mesh of about `target_panels` triangles:
+    /// sections re-cut at equal spacing Δ along x and each half contour resampled at about the
+    /// same spacing Δ of arc length, keeping its corners (turns of more than 20°), then the
+    /// closed deck-capped mesh of [`mesh::Mesh::from_sections`] on them. The reference
+    /// integration of the time-domain restoring uses it to make the panel count a choice
+    /// (`--panels`); the panels are near-square, so a panel's height is about Δ.
+    ///
+    /// The end sections (transom, stem) are kept where they are. Between stations the new hull
+    /// is the ruled surface of this one, so the error is that of the coarser sampling of its
+    /// curvature (measured by the caller against the full mesh, `tests/restoring_panels.rs`).
+    pub fn with_panel_count(&self, target_panels: usize) -> Result<Hull, GeometryError> {
+        if target_panels < 200 {
+            return Err(GeometryError::invalid(format!(
+                "a panel mesh of {target_panels} panels: need at least 200"
+            )));
+        }
+        let (x0, x1) = self.x_range_m();
+        let length = x1 - x0;
+        let girth = |s: &Section| -> f64 {
+            s.points
+                .windows(2)
+                .map(|w| (w[1].y_m - w[0].y_m).hypot(w[1].z_m - w[0].z_m))
+                .sum()
+        };
+        let mean_girth = self.sections.iter().map(girth).sum::<f64>() / self.sections.len() as f64;
+        // Triangles ≈ 4·girth·L/Δ² on the sides + 2·L/Δ on the deck: solve for Δ, then correct
+        // once by the count obtained.
+        let n = target_panels as f64;
+        let mut spacing = (4.0 * mean_girth * length / n).sqrt().max(1e-3);
+        let mut best: Option<(f64, Hull)> = None;
+        for _ in 0..8 {
+            // The hull's own sections, one wherever `spacing` has passed since the last kept
+            // (the ends always): no new interpolation along x where the hull has a section.
+            let mut kept: Vec<&Section> = vec![&self.sections[0]];
+            for (i, sec) in self.sections.iter().enumerate().skip(1) {
+                let last = kept[kept.len() - 1].x_m;
+                let end = i + 1 == self.sections.len();
+                if end || sec.x_m - last >= spacing - 1e-9 {
+                    kept.push(sec);
+                } else {
+                    continue;
+                }
+            }
+            // Gaps wider than the spacing (a coarse offset table) are filled by the ruled
+            // surface between the hull's sections.
+            let mut sections = Vec::with_capacity(kept.len());
+            for w in kept.windows(2) {
+                let (a, b) = (w[0].x_m, w[1].x_m);
+                let parts = ((b - a) / spacing).round().max(1.0) as usize;
+                sections.push(w[0].resampled(spacing));
+                for j in 1..parts {
+                    let x = a + (b - a) * j as f64 / parts as f64;
+                    let sec = self.section_at(x).ok_or_else(|| {
+                        GeometryError::invalid(format!("no section at x = {x} m"))
+                    })?;
+                    sections.push(sec.resampled(spacing));
+                }
+            }
+            sections.push(kept[kept.len() - 1].resampled(spacing));
+            let hull = Hull::from_sections(sections, self.depth_m)?;
+            let got = hull.mesh.triangles.len() as f64;
+            let miss = (got / n - 1.0).abs();
+            spacing *= (got / n).sqrt();
+            if best.as_ref().is_none_or(|(m, _)| miss < *m) {
+                best = Some((miss, hull));
+            }
+            if miss < 0.05 {
+                break;
+            }
+        }
+        best.map(|(_, h)| h)
+            .ok_or_else(|| GeometryError::invalid("panel mesh not built"))
+    }
+}
+
+impl Section {
+    /// The half contour resampled along its arc: a point wherever `spacing_m` of arc has
+    /// passed since the last one, at every corner (a turn of more than 20°), and wherever the
+    /// contour has turned by 10° since the last point (so a bilge of small radius keeps its
+    /// shape on a coarse mesh); the points lie on the original contour.
+    pub fn resampled(&self, spacing_m: f64) -> Section {
+        let p = &self.points;
+        let spacing = spacing_m.max(1e-6);
+        let dir = |a: SectionPoint, b: SectionPoint| (b.z_m - a.z_m).atan2(b.y_m - a.y_m);
+        let mut out = vec![p[0]];
+        let (mut run, mut turned) = (0.0, 0.0);
+        for j in 1..p.len() {
+            let (a, b) = (p[j - 1], p[j]);
+            let seg = (b.y_m - a.y_m).hypot(b.z_m - a.z_m);
+            // Points inside this segment, every `spacing` of arc from the last one.
+            let mut at = spacing - run;
+            while at < seg - 1e-9 * spacing.max(seg) {
+                let w = at / seg;
+                out.push(SectionPoint {
+                    y_m: a.y_m + w * (b.y_m - a.y_m),
+                    z_m: a.z_m + w * (b.z_m - a.z_m),
+                });
+                turned = 0.0;
+                at += spacing;
+            }
+            run = seg - (at - spacing);
+            if j + 1 == p.len() {
+                out.push(b);
+                break;
+            }
+            let c = p[j + 1];
+            if seg == 0.0 || (c.y_m == b.y_m && c.z_m == b.z_m) {
+                continue;
+            }
+            let mut turn = (dir(b, c) - dir(a, b)).abs();
+            if turn > std::f64::consts::PI {
+                turn = 2.0 * std::f64::consts::PI - turn;
+            }
+            turned += turn;
+            if turn > 20f64.to_radians() || turned > 10f64.to_radians() {
+                out.push(b);
+                run = 0.0;
+                turned = 0.0;
+            }
+        }
+        Section {
+            x_m: self.x_m,
+            points: out,
+        }
+    }
 }

@@ -125,6 +125,15 @@ fn integrate_clipped(mesh: &Mesh, pose: &Pose, above: impl Fn([f64; 3]) -> f64) 
         .collect();
     // Signed height above the zero of the head: d = z − η (wet where d < 0); head h = −d.
     let d: Vec<f64> = earth.iter().map(|&p| above(p)).collect();
+    integrate_signed(mesh, &earth, &d)
+}
+
+/// The integrals over the part of `mesh` where the signed height `d` (one per vertex, m; the
+/// pressure head per ρg is −d) is negative, the vertices being at the earth points `earth`: the
+/// clipping and integration of [`integrate_head`] for a caller that evaluates the head itself
+/// (the time-domain panel reference, [`crate::timedomain::restoring::panels`], evaluates it only
+/// where a panel can be wet). A vertex of a panel with no wet corner may carry any positive d.
+pub fn integrate_signed(mesh: &Mesh, earth: &[[f64; 3]], d: &[f64]) -> WetIntegrals {
     let mut acc = WetIntegrals::default();
     for t in &mesh.triangles {
         let idx = [t[0] as usize, t[1] as usize, t[2] as usize];

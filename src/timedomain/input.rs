@@ -11,7 +11,7 @@
 
 use super::TimeDomainError;
 use super::model::MotionModel;
-use super::restoring::{SectionRestoring, StationWave, transverse_fit};
+use super::restoring::{PanelSea, SectionRestoring, StationWave, transverse_fit};
 use crate::hydrostatics::Pose;
 use crate::waves::{EncounterField, KinematicsBlock, KinematicsSynth, Precision};
 use nalgebra::Complex;
@@ -28,6 +28,8 @@ pub struct WaveInput {
     block: KinematicsBlock,
     n_stations: usize,
     smith: bool,
+    /// The components themselves, for the panel reference (which sums them at its vertices).
+    components: PanelSea,
     /// The time step of the solver, s (samples every Δt/2).
     pub dt_s: f64,
 }
@@ -99,6 +101,7 @@ impl WaveInput {
             block: KinematicsBlock::default(),
             n_stations: n,
             smith: true,
+            components: PanelSea::new(&field.components),
             dt_s,
         })
     }
@@ -108,7 +111,13 @@ impl WaveInput {
     /// calculations (used to compare with them).
     pub fn hydrostatic_only(mut self) -> Self {
         self.smith = false;
+        self.components = self.components.without_decay();
         self
+    }
+
+    /// The wave components (unit Hs) of the realization, for the panel reference.
+    pub fn components(&self) -> &PanelSea {
+        &self.components
     }
 
     /// Number of stations.

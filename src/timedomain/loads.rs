@@ -10,6 +10,7 @@
 //! | load | term | own states |
 //! |---|---|---|
 //! | [`Restoring`] | Froude-Krylov + hydrostatic pressure on the wetted sections (Sec 1 [3.1.2]), with the linear correction of the transverse gradient's decay with depth | — |
+//! | or [`PanelLoad`] | the same on every wet panel of the deck-closed mesh, every wave component at every vertex (`--restoring panels`, the reference; [`HullRestoring`] holds the one chosen) | — |
 //! | [`Diffraction`] | linear diffraction of strip theory, synthesised with the sea | — |
 //! | [`Radiation`] | Cummins memory Σ K_ij ∗ ẋ_j as state-space filters (App 2 [3.2.3]); A∞ in the mass matrix | the filter states |
 //! | [`SpeedTerms`] | the STF speed terms to first order in U (see [`super::model`]) | K33 driven by the pitch velocity |
@@ -27,7 +28,9 @@
 //! Iyy about G) plus each load's part.
 
 use super::model::{MotionModel, RadiationFilter};
-use super::restoring::{PressureLoad, SectionRestoring, StationWave};
+use super::restoring::{
+    PanelRestoring, PanelSea, PressureLoad, RestoringRef, SectionRestoring, StationWave,
+};
 use crate::damping::LinearQuadratic;
 use crate::geometry::Hull;
 use crate::hydrostatics::Pose;
@@ -66,6 +69,8 @@ pub struct Sea<'s> {
     pub slope_dz: &'s [f64],
     /// Diffraction force and moments for unit Hs: heave N, roll and pitch N·m, about G.
     pub diffraction: &'s [f64; 3],
+    /// The wave components themselves (unit Hs), for the panel reference.
+    pub components: &'s PanelSea,
 }
 
 /// What every load sees at one Runge-Kutta stage.
@@ -269,6 +274,61 @@ impl Load for Restoring<'_> {
             mx -= self.rho_g * g * sea.scale * j;
         }
         force[1] += mx + stage.zg_earth_m * fy;
+    }
+}
+
+/// Froude-Krylov + hydrostatic pressure on every wet panel of the deck-closed mesh
+/// ([`PanelRestoring`], the reference of App 2 [3.2.3]) minus the weight, about G. No depth
+/// correction: the panels take the incident pressure with its decay as it is.
+#[derive(Debug, Clone)]
+pub struct PanelLoad<'a> {
+    panels: &'a PanelRestoring,
+    cog_m: [f64; 3],
+    weight_n: f64,
+}
+
+impl<'a> PanelLoad<'a> {
+    /// The panel restoring of `model`'s ship.
+    pub fn new(model: &MotionModel, panels: &'a PanelRestoring) -> PanelLoad<'a> {
+        PanelLoad {
+            panels,
+            cog_m: model.cog_m,
+            weight_n: model.mass_kg * G,
+        }
+    }
+}
+
+impl Load for PanelLoad<'_> {
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        let sea = &stage.sea;
+        let load = self
+            .panels
+            .load(&stage.pose, sea.components, sea.scale, stage.t_s);
+        let f = about_g(&load, &stage.pose, self.cog_m, self.weight_n);
+        force[0] += f[0];
+        force[1] += f[1];
+        force[2] += f[2];
+    }
+}
+
+/// The restoring load of the method chosen ([`super::restoring::RestoringMethod`]): the
+/// sections (fast) or the panels (reference). An enum, not a trait object: the match is one
+/// predictable branch per stage.
+#[derive(Debug, Clone)]
+pub enum HullRestoring<'a> {
+    /// By stations.
+    Sections(Restoring<'a>),
+    /// By panels.
+    Panels(PanelLoad<'a>),
+}
+
+impl Load for HullRestoring<'_> {
+    #[inline(always)]
+    fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
+        match self {
+            HullRestoring::Sections(r) => r.eval(stage, slot, dy, force),
+            HullRestoring::Panels(p) => p.eval(stage, slot, dy, force),
+        }
     }
 }
 
@@ -479,8 +539,8 @@ impl Load for ViscousRoll {
 /// The ship's loads of [`MotionModel`], summed in this order.
 #[derive(Debug, Clone)]
 pub struct ShipLoads<'a> {
-    /// Froude-Krylov + hydrostatics.
-    pub restoring: Restoring<'a>,
+    /// Froude-Krylov + hydrostatics (sections or panels).
+    pub restoring: HullRestoring<'a>,
     /// Linear diffraction.
     pub diffraction: Diffraction,
     /// Radiation memory and A∞.
@@ -492,18 +552,24 @@ pub struct ShipLoads<'a> {
 }
 
 impl<'a> ShipLoads<'a> {
-    /// The loads of `model` with the restoring sections `restoring` of `hull`, the decay
-    /// correction taken at the calm-water equilibrium `equilibrium_pose`.
+    /// The loads of `model` with the restoring `restoring` of `hull` (sections: the decay
+    /// correction taken at the calm-water equilibrium `equilibrium_pose`; or panels).
     pub fn new(
         model: &MotionModel,
-        restoring: &'a SectionRestoring,
+        restoring: RestoringRef<'a>,
         hull: &Hull,
         equilibrium_pose: &Pose,
     ) -> ShipLoads<'a> {
         let radiation = Radiation::new(model);
         let speed = SpeedTerms::new(model, &radiation);
+        let restoring = match restoring {
+            RestoringRef::Sections(s) => {
+                HullRestoring::Sections(Restoring::new(model, s, hull, equilibrium_pose))
+            }
+            RestoringRef::Panels(_, p) => HullRestoring::Panels(PanelLoad::new(model, p)),
+        };
         ShipLoads {
-            restoring: Restoring::new(model, restoring, hull, equilibrium_pose),
+            restoring,
             diffraction: Diffraction,
             radiation,
             speed,

@@ -151,6 +151,162 @@ use crate::units::G;
 use nalgebra::Vector3;
 use thiserror::Error;
 
+pub mod panels;
+
+pub use panels::{PanelRestoring, PanelSea};
+
+/// How the solver integrates the Froude-Krylov + hydrostatic pressure on the instantaneous
+/// wetted hull (Sec 1 [3.1.2], App 2 [3.2.3]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RestoringMethod {
+    /// By stations with a planar incident head per station ([`SectionRestoring`]): the fast
+    /// production path.
+    #[default]
+    Sections,
+    /// On every wet panel of the deck-closed mesh with the incident pressure of every wave
+    /// component at every vertex ([`PanelRestoring`]): the reference.
+    Panels,
+}
+
+impl RestoringMethod {
+    /// The name used on the command line and in files.
+    pub fn name(self) -> &'static str {
+        match self {
+            RestoringMethod::Sections => "sections",
+            RestoringMethod::Panels => "panels",
+        }
+    }
+}
+
+/// The restoring options of a simulation: the method, the stations of the sectional model
+/// (also the stations of the wave input and of the model's calm-water drafts in panel mode) and
+/// the panel count of the reference mesh.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub struct RestoringOptions {
+    /// Sections or panels.
+    pub method: RestoringMethod,
+    /// Stations of the sectional model.
+    pub stations: usize,
+    /// Panels of the reference mesh (used with [`RestoringMethod::Panels`]).
+    pub mesh_panels: usize,
+}
+
+impl Default for RestoringOptions {
+    /// Sections, 40 stations; 2 000 panels for the reference.
+    fn default() -> Self {
+        RestoringOptions {
+            method: RestoringMethod::Sections,
+            stations: 40,
+            mesh_panels: 2000,
+        }
+    }
+}
+
+/// The restoring model of a hull as the options choose it: the sectional model always (its
+/// stations carry the wave input), the panel mesh in panel mode.
+#[derive(Debug, Clone)]
+pub struct RestoringModel {
+    /// The sectional model.
+    pub sections: SectionRestoring,
+    /// The panel reference, in panel mode.
+    pub panels: Option<PanelRestoring>,
+    /// The options it was built with.
+    pub options: RestoringOptions,
+}
+
+impl RestoringModel {
+    /// Builds the model of `hull` for water of density `rho_kg_m3` as `options` say.
+    pub fn new(
+        hull: &Hull,
+        options: &RestoringOptions,
+        rho_kg_m3: f64,
+    ) -> Result<RestoringModel, RestoringError> {
+        let sections = SectionRestoring::new(hull, options.stations, rho_kg_m3)?;
+        let panels = match options.method {
+            RestoringMethod::Sections => None,
+            RestoringMethod::Panels => Some(
+                PanelRestoring::new(hull, options.mesh_panels, rho_kg_m3)
+                    .map_err(RestoringError::BadPanels)?,
+            ),
+        };
+        Ok(RestoringModel {
+            sections,
+            panels,
+            options: *options,
+        })
+    }
+
+    /// The sectional model only (the default method).
+    pub fn sectional(sections: SectionRestoring) -> RestoringModel {
+        let options = RestoringOptions {
+            stations: sections.n_stations(),
+            ..RestoringOptions::default()
+        };
+        RestoringModel {
+            sections,
+            panels: None,
+            options,
+        }
+    }
+
+    /// The method in use.
+    pub fn method(&self) -> RestoringMethod {
+        RestoringRef::from(self).method()
+    }
+}
+
+/// A borrowed restoring model: what the solver takes ([`super::simulate::Simulator::new`]
+/// accepts a [`SectionRestoring`] or a [`RestoringModel`]).
+#[derive(Debug, Clone, Copy)]
+pub enum RestoringRef<'a> {
+    /// The sectional model.
+    Sections(&'a SectionRestoring),
+    /// The panel reference, with the sectional model whose stations carry the wave input.
+    Panels(&'a SectionRestoring, &'a PanelRestoring),
+}
+
+impl<'a> RestoringRef<'a> {
+    /// The sectional model (in both modes: its stations carry the wave input).
+    pub fn sections(&self) -> &'a SectionRestoring {
+        match *self {
+            RestoringRef::Sections(s) | RestoringRef::Panels(s, _) => s,
+        }
+    }
+
+    /// The method in use.
+    pub fn method(&self) -> RestoringMethod {
+        match self {
+            RestoringRef::Sections(_) => RestoringMethod::Sections,
+            RestoringRef::Panels(..) => RestoringMethod::Panels,
+        }
+    }
+
+    /// Hydrostatic load in calm water at `pose` by the method in use, N and N·m about the
+    /// earth origin.
+    pub fn load_calm(&self, pose: &Pose) -> PressureLoad {
+        match self {
+            RestoringRef::Sections(s) => s.load_calm(pose),
+            RestoringRef::Panels(_, p) => p.load_calm(pose),
+        }
+    }
+}
+
+impl<'a> From<&'a SectionRestoring> for RestoringRef<'a> {
+    fn from(s: &'a SectionRestoring) -> Self {
+        RestoringRef::Sections(s)
+    }
+}
+
+impl<'a> From<&'a RestoringModel> for RestoringRef<'a> {
+    fn from(m: &'a RestoringModel) -> Self {
+        match &m.panels {
+            Some(p) => RestoringRef::Panels(&m.sections, p),
+            None => RestoringRef::Sections(&m.sections),
+        }
+    }
+}
+
 /// Incident wave at one station at one instant, already scaled by Hs (SI).
 ///
 /// All values are taken at the horizontal point (x_s, 0) of the ship's steadily moving frame
@@ -243,6 +399,9 @@ pub enum RestoringError {
     /// keel to the deck (see [`crate::geometry::Section`]).
     #[error("hull section at station x = {0:.3} m is not a keel-to-deck half contour")]
     BadSection(f64),
+    /// The panel reference mesh cannot be built (panel count, density, hull).
+    #[error("panel reference: {0}")]
+    BadPanels(String),
 }
 
 /// Factors that turn the centreline values of one wave component into the plane that fits it

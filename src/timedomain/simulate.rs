@@ -13,7 +13,7 @@ use super::TimeDomainError;
 use super::input::WaveInput;
 use super::loads::{Load, Sea, ShipLoads, Slot, Stage, about_g};
 use super::model::MotionModel;
-use super::restoring::{SectionRestoring, StationWave};
+use super::restoring::{PanelSea, RestoringRef, StationWave};
 use crate::geometry::Hull;
 use crate::hydrostatics::Pose;
 use crate::units::G;
@@ -56,19 +56,21 @@ pub fn pose_of(cog_m: [f64; 3], zg: f64, phi: f64, theta: f64) -> Pose {
     }
 }
 
-/// Newton iteration for heave and trim of the calm-water equilibrium of `restoring` with the
-/// mass and G of `model`, starting from the condition's `start` pose.
-pub fn equilibrium(
+/// Newton iteration for heave and trim of the calm-water equilibrium of `restoring` (sections
+/// or panels, each finds its own) with the mass and G of `model`, starting from the
+/// condition's `start` pose.
+pub fn equilibrium<'r>(
     model: &MotionModel,
-    restoring: &SectionRestoring,
+    restoring: impl Into<RestoringRef<'r>>,
     start: &Pose,
 ) -> Result<Equilibrium, TimeDomainError> {
+    let restoring: RestoringRef<'r> = restoring.into();
     let cog = model.cog_m;
     let w = model.mass_kg * G;
     let zg0 = start.to_earth(Vector3::new(cog[0], cog[1], cog[2])).z;
     let mut x = Vector2::new(zg0, start.trim_rad);
     let len = {
-        let xs = restoring.stations_x_m();
+        let xs = restoring.sections().stations_x_m();
         (xs[xs.len() - 1] - xs[0]).max(1.0)
     };
     let f = |x: &Vector2<f64>| {
@@ -176,14 +178,17 @@ pub struct Simulator<'a, L: Load = ShipLoads<'a>> {
 const BODY: usize = 3;
 
 impl<'a> Simulator<'a> {
-    /// Prepares the integration for the ship of `hull` with the ship's loads ([`ShipLoads`]);
-    /// finds the calm-water equilibrium from the condition's `start`.
+    /// Prepares the integration for the ship of `hull` with the ship's loads ([`ShipLoads`])
+    /// and the restoring `restoring` (a [`super::restoring::SectionRestoring`], or a
+    /// [`super::restoring::RestoringModel`] with its method); finds the calm-water equilibrium
+    /// of that restoring from the condition's `start`.
     pub fn new(
         model: &'a MotionModel,
-        restoring: &'a SectionRestoring,
+        restoring: impl Into<RestoringRef<'a>>,
         hull: &Hull,
         start: &Pose,
     ) -> Result<Simulator<'a>, TimeDomainError> {
+        let restoring: RestoringRef<'a> = restoring.into();
         let eq = equilibrium(model, restoring, start)?;
         let loads = ShipLoads::new(
             model,
@@ -262,6 +267,7 @@ impl<'a, L: Load> Simulator<'a, L> {
         waves: &[StationWave],
         slope_dz: &[f64],
         diffraction: &[f64; 3],
+        components: &PanelSea,
         scale: f64,
         scaled: &mut [StationWave],
         force: &mut [f64],
@@ -290,6 +296,7 @@ impl<'a, L: Load> Simulator<'a, L> {
                 waves: scaled,
                 slope_dz,
                 diffraction,
+                components,
             },
         };
         self.loads.eval(&stage, first_slot(n_q), dy, force);
@@ -399,6 +406,7 @@ impl<'a, L: Load> Simulator<'a, L> {
         let mut d = [[0.0; 3]; 3];
         let mut scaled = vec![StationWave::default(); ns];
         let mut force = vec![0.0; self.n_q];
+        let comps = input.components().clone();
         let ramp_steps = (ramp_s / dt).round() as u64;
         let total = ramp_steps + (opts.duration_s / dt).round() as u64;
         let every = opts.record_every.max(1);
@@ -435,6 +443,7 @@ impl<'a, L: Load> Simulator<'a, L> {
                 &w[0],
                 &g[0],
                 &d[0],
+                &comps,
                 s0,
                 &mut scaled,
                 &mut force,
@@ -449,6 +458,7 @@ impl<'a, L: Load> Simulator<'a, L> {
                 &w[1],
                 &g[1],
                 &d[1],
+                &comps,
                 s1,
                 &mut scaled,
                 &mut force,
@@ -463,6 +473,7 @@ impl<'a, L: Load> Simulator<'a, L> {
                 &w[1],
                 &g[1],
                 &d[1],
+                &comps,
                 s1,
                 &mut scaled,
                 &mut force,
@@ -477,6 +488,7 @@ impl<'a, L: Load> Simulator<'a, L> {
                 &w[2],
                 &g[2],
                 &d[2],
+                &comps,
                 s2,
                 &mut scaled,
                 &mut force,
