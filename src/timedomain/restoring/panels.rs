@@ -100,7 +100,7 @@ impl PanelSea {
             .phase
             .iter()
             .zip(&self.omega_e)
-            .map(|(p, w)| reduce_2pi(p - w * t_s))
+            .map(|(p, w)| reduce_2pi::<false>(p - w * t_s))
             .collect();
         vertex_heads(self, &theta, xs, ys, zs, head);
     }
@@ -238,7 +238,7 @@ fn vertex_heads(
             return;
         }
     }
-    vertex_heads_generic(sea, theta, xs, ys, zs, head);
+    vertex_heads_generic::<false>(sea, theta, xs, ys, zs, head);
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -251,14 +251,14 @@ unsafe fn vertex_heads_avx2(
     zs: &[f64],
     head: &mut [f64],
 ) {
-    vertex_heads_generic(sea, theta, xs, ys, zs, head);
+    vertex_heads_generic::<true>(sea, theta, xs, ys, zs, head);
 }
 
 /// The kernel: components outer, vertices inner (independent updates, vectorised). The
 /// vertices come sorted with those above the calm level (z = 0 after the clamp, no decay)
 /// first: they need no exponential.
 #[inline(always)]
-fn vertex_heads_generic(
+fn vertex_heads_generic<const FMA: bool>(
     sea: &PanelSea,
     theta: &[f64],
     xs: &[f64],
@@ -274,14 +274,16 @@ fn vertex_heads_generic(
     for i in 0..sea.amp.len() {
         let (a, k, kx, ky, th) = (sea.amp[i], sea.k[i], sea.kx[i], sea.ky[i], theta[i]);
         for (h, (&x, &y)) in head_up.iter_mut().zip(xs_up.iter().zip(ys_up)) {
-            *h += a * cos_poly(kx * x + ky * y + th);
+            *h += a * cos_poly::<FMA>(madd::<FMA>(kx, x, madd::<FMA>(ky, y, th)));
         }
         for ((h, (&x, &y)), &z) in head_down
             .iter_mut()
             .zip(xs_down.iter().zip(ys_down))
             .zip(zs_down)
         {
-            *h += a * exp_neg(k * z) * cos_poly(kx * x + ky * y + th);
+            *h += a
+                * exp_neg::<FMA>(k * z)
+                * cos_poly::<FMA>(madd::<FMA>(kx, x, madd::<FMA>(ky, y, th)));
         }
     }
 }
@@ -291,59 +293,65 @@ const TWO_PI_LO: f64 = 2.449_293_598_294_706_4e-16;
 /// 1.5·2⁵²: adding and subtracting it rounds an f64 of magnitude below 2⁵¹ to an integer.
 const ROUND_MAGIC: f64 = 6_755_399_441_055_744.0;
 
+/// a·b + c, fused where the processor has FMA (`FMA`: the AVX2/FMA build of the kernel; a
+/// fused multiply-add without the instruction would be a slow library call).
+#[inline(always)]
+fn madd<const FMA: bool>(a: f64, b: f64, c: f64) -> f64 {
+    if FMA { a.mul_add(b, c) } else { a * b + c }
+}
+
 /// `a` reduced to [−π, π] (Cody-Waite with 2π in two parts).
 #[inline(always)]
-fn reduce_2pi(a: f64) -> f64 {
+fn reduce_2pi<const FMA: bool>(a: f64) -> f64 {
     let n = (a * (1.0 / TWO_PI_HI) + ROUND_MAGIC) - ROUND_MAGIC;
-    (a - n * TWO_PI_HI) - n * TWO_PI_LO
+    madd::<FMA>(-n, TWO_PI_LO, madd::<FMA>(-n, TWO_PI_HI, a))
 }
 
 /// cos(a) for |a| below about 10⁶ rad, branch-free: reduction to [−π, π], folding to
 /// [0, π/2] (cos(π − s) = −cos s) and the Taylor series to s¹⁸ (remainder < 4·10⁻¹⁵).
 #[inline(always)]
-fn cos_poly(a: f64) -> f64 {
-    let r = reduce_2pi(a).abs();
+fn cos_poly<const FMA: bool>(a: f64) -> f64 {
+    let r = reduce_2pi::<FMA>(a).abs();
     let flip = r > std::f64::consts::FRAC_PI_2;
     let s = if flip { std::f64::consts::PI - r } else { r };
     let sign = if flip { -1.0 } else { 1.0 };
-    let u = s * s;
-    // Σ (−u)^n/(2n)!, n = 0…9, by Horner.
+    let u = -(s * s);
+    // Σ uⁿ/(2n)!, u = −s², n = 0…9, by Horner.
     let mut p = 1.0 / 6_402_373_705_728_000.0; // 1/18!
-    p = p * -u + 1.0 / 20_922_789_888_000.0; // 1/16!
-    p = p * -u + 1.0 / 87_178_291_200.0; // 1/14!
-    p = p * -u + 1.0 / 479_001_600.0; // 1/12!
-    p = p * -u + 1.0 / 3_628_800.0; // 1/10!
-    p = p * -u + 1.0 / 40_320.0; // 1/8!
-    p = p * -u + 1.0 / 720.0; // 1/6!
-    p = p * -u + 1.0 / 24.0; // 1/4!
-    p = p * -u + 0.5; // 1/2!
-    p = p * -u + 1.0;
+    p = madd::<FMA>(p, u, 1.0 / 20_922_789_888_000.0); // 1/16!
+    p = madd::<FMA>(p, u, 1.0 / 87_178_291_200.0); // 1/14!
+    p = madd::<FMA>(p, u, 1.0 / 479_001_600.0); // 1/12!
+    p = madd::<FMA>(p, u, 1.0 / 3_628_800.0); // 1/10!
+    p = madd::<FMA>(p, u, 1.0 / 40_320.0); // 1/8!
+    p = madd::<FMA>(p, u, 1.0 / 720.0); // 1/6!
+    p = madd::<FMA>(p, u, 1.0 / 24.0); // 1/4!
+    p = madd::<FMA>(p, u, 0.5); // 1/2!
+    p = madd::<FMA>(p, u, 1.0);
     sign * p
 }
 
 /// e^x for x ≤ 0, branch-free: 2ⁿ·e^r with n = round(x/ln 2), r in [−ln 2/2, ln 2/2] and the
-/// Taylor series to r¹² (remainder < 10⁻¹⁵); 0 below x = −700.
+/// Taylor series to r¹¹ (remainder < 10⁻¹⁴); 0 below x = −700.
 #[inline(always)]
-fn exp_neg(x: f64) -> f64 {
+fn exp_neg<const FMA: bool>(x: f64) -> f64 {
     const LN2_HI: f64 = 0.693_147_180_369_123_8;
     const LN2_LO: f64 = 1.908_214_929_270_587_7e-10;
     let x = x.max(-700.0);
     let nm = x * std::f64::consts::LOG2_E + ROUND_MAGIC;
     let n = nm - ROUND_MAGIC;
-    let r = (x - n * LN2_HI) - n * LN2_LO;
-    let mut p = 1.0 / 479_001_600.0; // 1/12!
-    p = p * r + 1.0 / 39_916_800.0;
-    p = p * r + 1.0 / 3_628_800.0;
-    p = p * r + 1.0 / 362_880.0;
-    p = p * r + 1.0 / 40_320.0;
-    p = p * r + 1.0 / 5_040.0;
-    p = p * r + 1.0 / 720.0;
-    p = p * r + 1.0 / 120.0;
-    p = p * r + 1.0 / 24.0;
-    p = p * r + 1.0 / 6.0;
-    p = p * r + 0.5;
-    p = p * r + 1.0;
-    p = p * r + 1.0;
+    let r = madd::<FMA>(-n, LN2_LO, madd::<FMA>(-n, LN2_HI, x));
+    let mut p = 1.0 / 39_916_800.0; // 1/11!
+    p = madd::<FMA>(p, r, 1.0 / 3_628_800.0);
+    p = madd::<FMA>(p, r, 1.0 / 362_880.0);
+    p = madd::<FMA>(p, r, 1.0 / 40_320.0);
+    p = madd::<FMA>(p, r, 1.0 / 5_040.0);
+    p = madd::<FMA>(p, r, 1.0 / 720.0);
+    p = madd::<FMA>(p, r, 1.0 / 120.0);
+    p = madd::<FMA>(p, r, 1.0 / 24.0);
+    p = madd::<FMA>(p, r, 1.0 / 6.0);
+    p = madd::<FMA>(p, r, 0.5);
+    p = madd::<FMA>(p, r, 1.0);
+    p = madd::<FMA>(p, r, 1.0);
     // 2ⁿ from the integer in the low bits of n + magic (n ≥ −1011 here).
     let bits = (nm.to_bits().wrapping_add(1023)) << 52;
     p * f64::from_bits(bits)
@@ -359,14 +367,18 @@ mod tests {
         let mut worst_exp: f64 = 0.0;
         for i in 0..200_001 {
             let a = -700.0 + 1400.0 * i as f64 / 200_000.0;
-            worst_cos = worst_cos.max((cos_poly(a) - libm::cos(a)).abs());
+            for c in [cos_poly::<false>(a), cos_poly::<true>(a)] {
+                worst_cos = worst_cos.max((c - libm::cos(a)).abs());
+            }
             let x = -60.0 * i as f64 / 200_000.0;
             let e = libm::exp(x);
-            worst_exp = worst_exp.max(((exp_neg(x) - e) / e).abs());
+            for v in [exp_neg::<false>(x), exp_neg::<true>(x)] {
+                worst_exp = worst_exp.max(((v - e) / e).abs());
+            }
         }
         assert!(worst_cos < 1e-13, "cos error {worst_cos:e}");
         assert!(worst_exp < 1e-13, "exp error {worst_exp:e}");
-        assert_eq!(exp_neg(0.0), 1.0);
-        assert!(exp_neg(-800.0) < 1e-300);
+        assert_eq!(exp_neg::<false>(0.0), 1.0);
+        assert!(exp_neg::<false>(-800.0) < 1e-300);
     }
 }
