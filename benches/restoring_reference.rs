@@ -53,7 +53,7 @@ const CASES: [Case; 5] = [
         name: "head seas, 5 kn (parametric)",
         heading_deg: 180.0,
         speed_kn: 5.0,
-        tz_s: 10.0,
+        tz_s: 11.0,
         hs_m: 7.0,
     },
     Case {
