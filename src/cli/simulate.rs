@@ -394,6 +394,11 @@ pub fn run(args: &SimulateArgs, out: &Output) -> anyhow::Result<()> {
 }
 
 fn write_csv(path: &std::path::Path, rec: &Record) -> anyhow::Result<()> {
+    // The folder is made as `--plot` makes its own (the README's example writes both).
+    if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| anyhow::anyhow!("cannot create {}: {e}", dir.display()))?;
+    }
     let f = std::fs::File::create(path)
         .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", path.display()))?;
     let mut w = std::io::BufWriter::new(f);
