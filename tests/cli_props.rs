@@ -212,6 +212,13 @@ fn counted() -> Vec<(Vec<String>, &'static str, Count)> {
         (args(&["waves", "--hs-m=5", "--tz-s=8"]), "--n-dir", N_DIR),
         (args(&["simulate", S175]), "--stations", STATIONS),
         (args(&["bench", S175]), "--stations", STATIONS),
+        (args(&["simulate", S175]), "--mesh-panels", MESH_PANELS),
+        (args(&["bench", S175]), "--mesh-panels", MESH_PANELS),
+        (
+            args(&["polar", S175, "--hs-m=5", "--tz-s=9"]),
+            "--mesh-panels",
+            MESH_PANELS,
+        ),
         (
             args(&["polar", S175, "--hs-m=5", "--tz-s=9"]),
             "--realizations",
