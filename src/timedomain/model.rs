@@ -113,19 +113,10 @@ pub fn roll_inertia(strips: &StripModel, cond: &Condition) -> Result<RollInertia
         let w = rao::natural_frequencies(strips, &m, &wp)?.roll_rad_s;
         Ok(2.0 * std::f64::consts::PI / w)
     };
-    let target = match (cond.kxx_given, cond.roll_period_s) {
-        (false, Some(t)) => t,
-        _ => return Ok(kept_kxx(cond, period_of(cond.kxx_m)?)),
+    let Some(target) = booklet_period_s(cond)? else {
+        return Ok(kept_kxx(cond, period_of(cond.kxx_m)?));
     };
-    let refuse = |why: String| {
-        TimeDomainError::Input(format!(
-            "loading condition {:?}: roll_period_s = {target} s {why}",
-            cond.name
-        ))
-    };
-    if !(target.is_finite() && target > 0.0) {
-        return Err(refuse("must be a positive number of seconds".into()));
-    }
+    let refuse = |why: String| refusal(cond, target, why);
     let w = 2.0 * std::f64::consts::PI / target;
     let c44 = rao::restoring_from(&wp, &mp, &[Dof::Roll])[(0, 0)];
     let (a, _) = strips.radiation_for_natural(w, &[Dof::Roll])?;
@@ -199,6 +190,28 @@ fn kept_kxx(cond: &Condition, model_t: f64) -> RollInertia {
     }
 }
 
+/// The booklet's roll period Tθ that sets kxx (s): `None` when the condition keeps its kxx
+/// (given, or the Sec 1 [2.1.2] default without `roll_period_s`); refused unless positive.
+fn booklet_period_s(cond: &Condition) -> Result<Option<f64>, TimeDomainError> {
+    match (cond.kxx_given, cond.roll_period_s) {
+        (false, Some(t)) if t.is_finite() && t > 0.0 => Ok(Some(t)),
+        (false, Some(t)) => Err(refusal(
+            cond,
+            t,
+            "must be a positive number of seconds".into(),
+        )),
+        _ => Ok(None),
+    }
+}
+
+/// The refusal of the condition's `roll_period_s` (`target`, s), with the reason.
+fn refusal(cond: &Condition, target: f64, why: String) -> TimeDomainError {
+    TimeDomainError::Input(format!(
+        "loading condition {:?}: roll_period_s = {target} s {why}",
+        cond.name
+    ))
+}
+
 /// The dry roll inertia of `cond` with the given constant roll added inertia `a44` (kg·m²)
 /// and roll restoring `c44` (N·m/rad) (`[hydrodynamics] model = "given"`): as
 /// [`roll_inertia`], with the uncoupled undamped roll ω²·(m·kxx² + A44) = C44 solved in closed
@@ -211,19 +224,10 @@ pub fn roll_inertia_given(
     let two_pi = 2.0 * std::f64::consts::PI;
     let mass = cond.displacement_t * 1000.0;
     let period_of = |kxx: f64| two_pi * ((mass * kxx * kxx + a44) / c44).sqrt();
-    let target = match (cond.kxx_given, cond.roll_period_s) {
-        (false, Some(t)) => t,
-        _ => return Ok(kept_kxx(cond, period_of(cond.kxx_m))),
+    let Some(target) = booklet_period_s(cond)? else {
+        return Ok(kept_kxx(cond, period_of(cond.kxx_m)));
     };
-    let refuse = |why: String| {
-        TimeDomainError::Input(format!(
-            "loading condition {:?}: roll_period_s = {target} s {why}",
-            cond.name
-        ))
-    };
-    if !(target.is_finite() && target > 0.0) {
-        return Err(refuse("must be a positive number of seconds".into()));
-    }
+    let refuse = |why: String| refusal(cond, target, why);
     let w = two_pi / target;
     let dry = c44 / (w * w) - a44;
     if !(c44 > 0.0 && dry > 0.0) {
