@@ -190,6 +190,25 @@ fn kept_kxx(cond: &Condition, model_t: f64) -> RollInertia {
     }
 }
 
+/// One warning per anti-rolling device given by its GM loss alone (Sec 1 [3.2.6]: without a
+/// model table only that loss, in KG, is modelled), for both hydrodynamics.
+fn unmodelled_device_warnings(ship: &Ship) -> impl Iterator<Item = String> + '_ {
+    ship.file
+        .anti_rolling
+        .iter()
+        .filter(|d| !d.is_modelled())
+        .map(|d| {
+            format!(
+                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
+                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
+                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
+                d.kind,
+                d.description,
+                d.gm_loss_m.unwrap_or(0.0)
+            )
+        })
+}
+
 /// The booklet's roll period Tθ that sets kxx (s): `None` when the condition keeps its kxx
 /// (given, or the Sec 1 [2.1.2] default without `roll_period_s`); refused unless positive.
 fn booklet_period_s(cond: &Condition) -> Result<Option<f64>, TimeDomainError> {
@@ -512,17 +531,7 @@ impl MotionModel {
             t.elapsed().as_secs_f64()
         );
         let mut warnings: Vec<String> = roll_inertia.warning.iter().cloned().collect();
-        for d in ship.file.anti_rolling.iter().filter(|d| !d.is_modelled()) {
-            // Sec 1 [3.2.6]: a device without a model table is its GM loss (in KG) only.
-            warnings.push(format!(
-                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
-                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
-                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
-                d.kind,
-                d.description,
-                d.gm_loss_m.unwrap_or(0.0)
-            ));
-        }
+        warnings.extend(unmodelled_device_warnings(ship));
         let mut filters = Vec::new();
         for pm in &report.models {
             let (Some(row), Some(col)) = (
@@ -646,17 +655,7 @@ impl MotionModel {
                     .into(),
             );
         }
-        for d in ship.file.anti_rolling.iter().filter(|d| !d.is_modelled()) {
-            // Sec 1 [3.2.6]: a device without a model table is its GM loss (in KG) only.
-            warnings.push(format!(
-                "anti-rolling device {:?} ({}): only its GM loss ({} m, in the conditions' KG) \
-                 is modelled; give its [anti_rolling.u_tube], [anti_rolling.flume] or \
-                 [anti_rolling.fins] table to simulate its dynamics (Sec 1 [3.2.6])",
-                d.kind,
-                d.description,
-                d.gm_loss_m.unwrap_or(0.0)
-            ));
-        }
+        warnings.extend(unmodelled_device_warnings(ship));
         let mass = cond.displacement_t * 1000.0;
         let inertia = [mass * cond.kxx_m.powi(2), mass * cond.kyy_m.powi(2)];
         let m_rb = Matrix3::new(mass, 0.0, 0.0, 0.0, inertia[0], 0.0, 0.0, 0.0, inertia[1]);
