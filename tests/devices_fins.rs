@@ -5,7 +5,7 @@
 //! A box barge (closed-form hydrostatics) is enough here: the fin physics does not depend on
 //! the hull.
 
-mod barge;
+use crate::barge;
 
 use paroll::devices::Fins;
 use paroll::ship::{AntiRollingDevice, Condition, DeviceKind, FinsConfig, Ship};

@@ -6,7 +6,7 @@
 //! regular beam waves the level advised for their period rolls the barge less than the level
 //! advised for another period.
 
-mod barge;
+use crate::barge;
 
 use paroll::devices::guidance::{RollOscillator, filling_guidance};
 use paroll::devices::{Flume, TankModel};

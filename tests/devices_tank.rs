@@ -5,7 +5,7 @@
 //! `PreparedCondition::simulators`), and a tuned U-tube on the NR 667 App 3 ship reducing the
 //! steady parametric roll in regular head waves at the 2:1 resonance more than a detuned one.
 
-mod barge;
+use crate::barge;
 
 use paroll::assessment::prepared::PreparedCondition;
 use paroll::damping::LinearQuadratic;

@@ -1,6 +1,6 @@
 //! Capytaine import: layout, matrix orientation, e^{−iωt} → e^{iωt} conjugation, phase
 //! reference, and a round trip of paroll's own strip-theory coefficients through the layout.
-mod common;
+use crate::common;
 
 use paroll::hydrodynamics::Dof;
 use paroll::hydrodynamics::bem_import::read_capytaine_csv;

@@ -2,7 +2,7 @@
 //! and excitation written in Capytaine's CSV layout and conventions give back the strip-theory
 //! RAOs through the same solver; refusals (speed, heading, frequency range) and malformed files
 //! are errors naming the file.
-mod common;
+use crate::common;
 
 use paroll::hydrodynamics::Dof;
 use paroll::hydrodynamics::bem_import::{BemImport, read_capytaine_csv};

@@ -5,7 +5,7 @@
 //! capsizes and the level is forbidden — and a state that becomes non-finite ends as
 //! `RunStatus::Diverged`, never as a number.
 
-mod barge;
+use crate::barge;
 
 use paroll::assessment::PreparedCondition;
 use paroll::assessment::block::{LevelOutcome, assess_block};

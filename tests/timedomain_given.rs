@@ -15,7 +15,7 @@
 //! period +0.03 %. RK4 at Δt = 0.05 s adds a relative frequency error (ωΔt)⁴/120 < 10⁻⁷, the
 //! parabolic peak refinement of `damping::decay::find_peaks` far less than that on amplitudes.
 
-mod barge;
+use crate::barge;
 
 use paroll::assessment::PreparedCondition;
 use paroll::damping::decay::{Peak, find_peaks};

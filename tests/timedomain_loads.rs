@@ -2,7 +2,7 @@
 //! freedom and mass plugs in without touching the step, and the layout it shifts (the
 //! radiation and speed-term states move behind the new coordinate) gives the same motions.
 
-mod barge;
+use crate::barge;
 
 use paroll::timedomain::input::WaveInput;
 use paroll::timedomain::loads::{Load, Slot, Stage};
