@@ -10,7 +10,7 @@
 use criterion::{Criterion, criterion_group, criterion_main};
 use paroll::database::{
     Axes, CellStatus, CellValue, ConditionAxis, Database, DatabaseBuilder, DbHeader,
-    FORMAT_VERSION, NotationCriterion, Query, ShipIdentity, sha256_hex,
+    DeviceStateAxis, FORMAT_VERSION, NotationCriterion, Query, ShipIdentity, sha256_hex,
 };
 use std::hint::black_box;
 
@@ -35,6 +35,7 @@ fn build() -> DatabaseBuilder {
             file_sha256: sha256_hex(b"bench"),
         },
         axes: Axes {
+            device_states: vec![DeviceStateAxis::no_devices(5)],
             conditions,
             tz_s: TAB2.iter().map(|r| r.0).collect(),
             hs_m: (1..=17).map(f64::from).collect(),
@@ -54,7 +55,7 @@ fn build() -> DatabaseBuilder {
     let mut b = DatabaseBuilder::new(header).expect("valid header");
     let d = b.dims();
     for i in 0..d.n_cells() {
-        let (_, t, h, _, _) = d.coords(i);
+        let (_, _, t, h, _, _) = d.coords(i);
         let v = if (h + 1) as f64 > TAB2[t].1 {
             CellValue::empty(CellStatus::OutsideContour)
         } else {
@@ -80,6 +81,7 @@ fn bench(c: &mut Criterion) {
     build().write_atomic(&path).expect("write");
     let db = Database::open(&path).expect("open");
     let q = Query {
+        device_state: 0,
         gm_m: 1.7,
         tz_s: 9.1,
         hs_m: 6.4,

@@ -37,6 +37,7 @@ fn an_open_database_is_shared_between_threads() {
     let p = write(dir.path(), "t.prdb", &filled(small_header()).to_bytes());
     let db = Database::open(&p).unwrap();
     let q = Query {
+        device_state: 0,
         gm_m: 2.0,
         tz_s: 8.5,
         hs_m: 3.0,
@@ -67,10 +68,10 @@ fn round_trip_every_cell_and_deterministic_bytes() {
     assert_eq!(d.n_cells(), 72);
     for i in 0..d.n_cells() {
         assert!(db.cell(i).bits_eq(&value_of(i)), "cell {i}");
-        let (g, t, h, v, k) = d.coords(i);
-        assert_eq!(d.index(g, t, h, v, k), i);
+        let (_, g, t, h, v, k) = d.coords(i);
+        assert_eq!(d.index(0, g, t, h, v, k), i);
         assert!(
-            db.plot(g, t, h).cell(v, k).bits_eq(&value_of(i)),
+            db.plot(0, g, t, h).cell(v, k).bits_eq(&value_of(i)),
             "plot cell {i}"
         );
     }
@@ -153,7 +154,18 @@ fn other_version_big_endian_and_other_ship_are_refused() {
     rehash(&mut b);
     let msg = open_err(&write(dir.path(), "v.prdb", &b)).to_string();
     assert!(
-        msg.contains("format version 3, this paroll reads 1"),
+        msg.contains("format version 3, this paroll reads 2: made by a newer paroll"),
+        "{msg}"
+    );
+    // A version 1 file (before the device-state axis): refused with what to do.
+    let mut b = good.clone();
+    b[8..12].copy_from_slice(&1u32.to_le_bytes());
+    rehash(&mut b);
+    let msg = open_err(&write(dir.path(), "v1.prdb", &b)).to_string();
+    assert!(
+        msg.contains("format version 1, this paroll reads 2")
+            && msg.contains("no device-state axis")
+            && msg.contains("rebuild it with paroll build-db"),
         "{msg}"
     );
 
@@ -303,18 +315,24 @@ fn csv_has_one_row_per_cell_and_a_verdict_per_notation() {
         "{}",
         lines[0]
     );
-    // Cell 1: C0, Tz 6.5, Hs 1, speed 0, heading 90, θsh 0.87 (simulated): allowed for both.
+    assert!(
+        lines[0].starts_with("device_state,condition,"),
+        "{}",
+        lines[0]
+    );
+    // Cell 1: the one device state, C0, Tz 6.5, Hs 1, speed 0, heading 90, θsh 0.87
+    // (simulated): allowed for both.
     let f: Vec<&str> = lines[2].split(',').collect();
-    assert_eq!(&f[..6], ["C0", "1", "6.5", "1", "90", "0"]);
-    assert_eq!(f[6].parse::<f32>().unwrap(), value_of(1).theta_sh_deg);
-    assert_eq!(&f[10..], ["simulated", "20", "0", "allowed", "allowed"]);
+    assert_eq!(&f[..7], ["as declared", "C0", "1", "6.5", "1", "90", "0"]);
+    assert_eq!(f[7].parse::<f32>().unwrap(), value_of(1).theta_sh_deg);
+    assert_eq!(&f[11..], ["simulated", "20", "0", "allowed", "allowed"]);
     // Cell 30 (θsh 11.6): allowed under 12.5°, forbidden under 10° (LASHING).
     let f: Vec<&str> = lines[31].split(',').collect();
-    assert_eq!(&f[13..], ["allowed", "forbidden"]);
+    assert_eq!(&f[14..], ["allowed", "forbidden"]);
     // Cell 6 failed: empty angles, no verdict.
     let f: Vec<&str> = lines[7].split(',').collect();
     assert_eq!(
-        &f[6..],
+        &f[7..],
         [
             "",
             "",
@@ -428,7 +446,7 @@ fn journal_refuses_another_build_and_an_existing_one_without_resume() {
     let other = br#"{"axes":1,"options":{"seed":"b"},"ship":"x"}"#;
     let msg = Journal::open(&p, other, true).unwrap_err().to_string();
     assert!(
-        msg.contains("the journal was made with other options/ship: options differ"),
+        msg.contains("the journal was made with other options/ship: options.seed differ"),
         "{msg}"
     );
     let msg = Journal::open(&p, b"not json", true)
@@ -459,7 +477,7 @@ fn merge_header() -> paroll::database::DbHeader {
 }
 
 fn merge_value(b: &DatabaseBuilder, i: usize) -> CellValue {
-    let (_, t, h, _, _) = b.dims().coords(i);
+    let (_, _, t, h, _, _) = b.dims().coords(i);
     if t == 0 && h == 2 {
         CellValue::empty(CellStatus::OutsideContour)
     } else {
@@ -610,7 +628,7 @@ fn lookup_builder() -> DatabaseBuilder {
     let mut b = DatabaseBuilder::new(header(&GM, &TZ, &HS, &HEADINGS, &SPEEDS, b"ship")).unwrap();
     let d = b.dims();
     for i in 0..d.n_cells() {
-        let (g, t, h, v, k) = d.coords(i);
+        let (_, g, t, h, v, k) = d.coords(i);
         let val = if t == 0 && h >= 3 {
             CellValue::empty(CellStatus::OutsideContour)
         } else {
@@ -678,7 +696,7 @@ fn closest_plot_table_with_ties_contour_and_out_of_grid_queries() {
         ((4.0, 8.5, 5.0), (2, 1, 4, 4, F)),
     ];
     for ((gm, tz, hs), (g, t, h, hn, flags)) in table {
-        let c = db.closest_plot(gm, tz, hs);
+        let c = db.closest_plot(0, gm, tz, hs);
         assert_eq!(
             (
                 c.condition.index,
@@ -698,6 +716,7 @@ fn closest_plot_table_with_ties_contour_and_out_of_grid_queries() {
 
 fn q(gm: f64, tz: f64, hs: f64, heading: f64, speed: f64) -> Query {
     Query {
+        device_state: 0,
         gm_m: gm,
         tz_s: tz,
         hs_m: hs,
@@ -717,7 +736,7 @@ fn lookup_heading_mirror_speed_and_refusals() {
     // β and 360° − β, and −β, give the stored side's cell.
     for (k, &beta) in HEADINGS.iter().enumerate() {
         for (v, &speed) in SPEEDS.iter().enumerate() {
-            let stored = db.cell(d.index(1, 1, 2, v, k));
+            let stored = db.cell(d.index(0, 1, 1, 2, v, k));
             for (x, mirrored) in [
                 (beta, false),
                 (360.0 - beta, beta > 0.0 && beta < 180.0),
@@ -759,6 +778,7 @@ fn lookup_heading_mirror_speed_and_refusals() {
     assert_eq!(l.verdict, Verdict::NoVerdict);
     assert!(l.flags.has(LookupFlags::NON_FINITE_QUERY));
     let l = db.lookup(&Query {
+        device_state: 0,
         notation: 2,
         ..q(2.0, 8.5, 3.0, 90.0, 1.0)
     });
@@ -771,7 +791,7 @@ fn lookup_verdict_per_status_and_notation() {
     let dir = tempfile::tempdir().unwrap();
     let mut b = lookup_builder();
     let d = b.dims();
-    let i = d.index(1, 1, 2, 1, 2);
+    let i = d.index(0, 1, 1, 2, 1, 2);
     let cases = [
         (
             CellValue {
@@ -825,6 +845,7 @@ fn lookup_verdict_per_status_and_notation() {
         .unwrap();
         let l0 = db.lookup(&q(2.0, 8.5, 3.0, 90.0, 5.0));
         let l1 = db.lookup(&Query {
+            device_state: 0,
             notation: 1,
             ..q(2.0, 8.5, 3.0, 90.0, 5.0)
         });
@@ -841,6 +862,7 @@ fn conservative_takes_the_worst_of_the_bracketing_cells() {
     let d = b.dims();
     // A query between GM 1 and 2, Tz 6.5 and 8.5, Hs 2 and 3, headings 45 and 90, speeds 0 and 5.
     let query = Query {
+        device_state: 0,
         conservative: true,
         ..q(1.3, 7.2, 2.3, 60.0, 1.5)
     };
@@ -863,7 +885,7 @@ fn conservative_takes_the_worst_of_the_bracketing_cells() {
     // The largest θsh of the 32 is at the upper corner (g 1, t 1, h 2, v 1, b 2).
     assert_eq!(
         lc.theta_sh_deg,
-        db.cell(d.index(1, 1, 2, 1, 2)).theta_sh_deg
+        db.cell(d.index(0, 1, 1, 2, 1, 2)).theta_sh_deg
     );
     assert_eq!(
         (
@@ -877,7 +899,7 @@ fn conservative_takes_the_worst_of_the_bracketing_cells() {
     );
     assert_eq!(lc.verdict, Verdict::Allowed);
     // A failed cell in the bracket: no verdict beats allowed.
-    let f = d.index(0, 1, 1, 0, 1);
+    let f = d.index(0, 0, 1, 1, 0, 1);
     b.set(f, CellValue::empty(CellStatus::Failed));
     let db = lookup_db(&b, dir.path());
     let lc = db.lookup(&query);
@@ -887,7 +909,7 @@ fn conservative_takes_the_worst_of_the_bracketing_cells() {
     );
     assert_eq!(db.lookup(&near).verdict, Verdict::Allowed);
     // A forbidden cell beats no verdict, whatever its θsh.
-    let x = d.index(1, 0, 1, 1, 1);
+    let x = d.index(0, 1, 0, 1, 1, 1);
     b.set(x, CellValue::empty(CellStatus::SettledOverLimit));
     let db = lookup_db(&b, dir.path());
     let lc = db.lookup(&query);
@@ -902,13 +924,14 @@ fn conservative_takes_the_worst_of_the_bracketing_cells() {
     // A cell outside the bracket changes nothing.
     let mut b2 = lookup_builder();
     b2.set(
-        d.index(2, 1, 4, 2, 4),
+        d.index(0, 2, 1, 4, 2, 4),
         CellValue::empty(CellStatus::Capsized),
     );
     let db = lookup_db(&b2, dir.path());
     assert_eq!(db.lookup(&query).verdict, Verdict::Allowed);
     // Near the contour: the bracketing Hs 3 and 4 at Tz 6.5 use Hs 3 for both.
     let lc = db.lookup(&Query {
+        device_state: 0,
         conservative: true,
         ..q(1.0, 6.5, 3.5, 90.0, 0.0)
     });
@@ -962,12 +985,12 @@ proptest! {
             (dir, db)
         });
         for conservative in [false, true] {
-            let l = db.lookup(&Query { gm_m: gm, tz_s: tz, hs_m: hs, heading_deg: heading,
+            let l = db.lookup(&Query { device_state: 0, gm_m: gm, tz_s: tz, hs_m: hs, heading_deg: heading,
                 speed_kn: speed, notation, conservative });
             prop_assert!(l.heading_index < 5 && l.speed_index < 3);
-            let _ = db.closest_plot(gm, tz, hs);
+            let _ = db.closest_plot(0, gm, tz, hs);
         }
-        let nq = Query { gm_m: gm2, tz_s: tz2, hs_m: hs2, heading_deg: heading2, speed_kn: speed2,
+        let nq = Query { device_state: 0, gm_m: gm2, tz_s: tz2, hs_m: hs2, heading_deg: heading2, speed_kn: speed2,
             notation: notation % 2, conservative: false };
         let n = db.lookup(&nq);
         let c = db.lookup(&Query { conservative: true, ..nq });
@@ -1008,7 +1031,7 @@ fn python_reader_reads_what_rust_wrote_and_refuses_a_corrupt_file() {
         );
         let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
         assert_eq!(v["header"], serde_json::to_value(db.header()).unwrap());
-        let plot = db.plot(g, t, h);
+        let plot = db.plot(0, g, t, h);
         let num = |x: &serde_json::Value| x.as_f64().map(|f| f as f32).unwrap_or(f32::NAN);
         for k in 0..db.dims().plot_len() {
             let c = plot.cell(k / 3, k % 3);
@@ -1057,13 +1080,15 @@ fn python_reader_reads_what_rust_wrote_and_refuses_a_corrupt_file() {
         .nth(1)
         .and_then(|r| r.split("```").next())
         .expect("a Python block in docs/database.md");
-    assert!(snippet.contains("read_prdb(\"ship.prdb\")") && snippet.contains("g, t, h = 0, 3, 5"));
+    assert!(
+        snippet.contains("read_prdb(\"ship.prdb\")") && snippet.contains("s, g, t, h = 0, 0, 3, 5")
+    );
     let script = snippet
         .replace(
             "read_prdb(\"ship.prdb\")",
             &format!("read_prdb({:?})", p.to_string_lossy()),
         )
-        .replace("g, t, h = 0, 3, 5", "g, t, h = 1, 1, 2")
+        .replace("s, g, t, h = 0, 0, 3, 5", "s, g, t, h = 0, 1, 1, 2")
         + "print(json.dumps([None if x != x else float(x) for x in theta.ravel()]))\n";
     let out = std::process::Command::new("python3")
         .args(["-c", &script])
@@ -1075,7 +1100,7 @@ fn python_reader_reads_what_rust_wrote_and_refuses_a_corrupt_file() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: Vec<Option<f64>> = serde_json::from_slice(&out.stdout).unwrap();
-    let plot = db.plot(1, 1, 2);
+    let plot = db.plot(0, 1, 1, 2);
     assert_eq!(v.len(), plot.theta_sh_deg.len());
     for (x, y) in v.iter().zip(plot.theta_sh_deg) {
         assert_eq!(

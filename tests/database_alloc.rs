@@ -45,6 +45,7 @@ fn lookup_makes_no_heap_allocation() {
     let db = Database::open(&p).unwrap();
     let queries: Vec<Query> = (0..400)
         .map(|k| Query {
+            device_state: 0,
             gm_m: 0.5 + 0.01 * k as f64,
             tz_s: if k % 50 == 0 {
                 f64::NAN
@@ -68,7 +69,7 @@ fn lookup_makes_no_heap_allocation() {
     for q in &queries {
         let l = db.lookup(q);
         sum += f64::from(l.theta_sh_deg).max(0.0) + l.heading_index as f64;
-        let c = db.closest_plot(q.gm_m, q.tz_s, q.hs_m);
+        let c = db.closest_plot(0, q.gm_m, q.tz_s, q.hs_m);
         sum += c.hs.index as f64;
     }
     let after = ALLOCATIONS.with(Cell::get);

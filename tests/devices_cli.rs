@@ -59,3 +59,78 @@ fn check_names_the_devices_of_the_notation() {
         "{text}"
     );
 }
+
+/// `paroll tank-guidance` (Sec 1 [3.2.6]): the App 3 condition (Tθ 25.1 s) at Te = 12.5 s,
+/// where parametric roll is at 2·Te = 25 s, the tank's own period (24.8–25.4 s over its
+/// levels): the advised level cuts the steady roll to a small fraction, and no level of the
+/// tank's range does better than the advised one (checked against the frequency-domain
+/// response of the coupled ship–tank system at every level, independently of the command).
+#[test]
+fn tank_guidance_advises_the_level_with_the_least_roll_and_draws_it() {
+    use paroll::devices::guidance::RollOscillator;
+    use paroll::devices::{DeviceModels, TankModel};
+    let dir = tempfile::tempdir().unwrap();
+    let v: serde_json::Value = serde_json::from_str(&paroll(&[
+        "tank-guidance",
+        "--ship",
+        SHIP,
+        "--condition",
+        "App 3 condition",
+        "--te-s",
+        "12.5",
+        "--levels",
+        "40",
+        "--out",
+        &dir.path().display().to_string(),
+        "--json",
+    ]))
+    .unwrap();
+    let row = &v["rows"][0];
+    assert_eq!(row["condition"], "App 3 condition");
+    let par = &row["parametric"];
+    assert!((par["roll_period_s"].as_f64().unwrap() - 25.0).abs() < 1e-12);
+    let level = par["level_m"].as_f64().unwrap();
+    let ratio = par["amplitude_ratio"].as_f64().unwrap();
+    assert!(ratio < 0.1, "{par}");
+    for f in ["tank_guidance.svg", "tank_guidance.png"] {
+        assert!(dir.path().join(f).exists(), "{f}");
+    }
+    // Independently: the response at every level of a finer sweep is not below the advice
+    // by more than the 40-level sampling allows.
+    let ship =
+        paroll::ship::Ship::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(SHIP))
+            .unwrap();
+    let cond = ship
+        .conditions()
+        .unwrap()
+        .into_iter()
+        .find(|c| c.name == "App 3 condition")
+        .unwrap();
+    let model = paroll::timedomain::model::MotionModel::build(
+        &ship,
+        &cond,
+        0.0,
+        &paroll::timedomain::model::ModelOptions::default(),
+    )
+    .unwrap();
+    let tank: TankModel = DeviceModels::ship_tank(&ship).unwrap();
+    let omega = 2.0 * std::f64::consts::PI / 25.0;
+    let osc = RollOscillator::of_model(&model, omega);
+    let bare = osc.amplitude(None, omega);
+    let at = |l: f64| {
+        osc.amplitude(
+            Some(&tank.at_level(l).coefficients(cond.kg_corrected_m)),
+            omega,
+        ) / bare
+    };
+    assert!((at(level) - ratio).abs() < 1e-9 * ratio.max(1.0));
+    let (lo, hi) = tank.level_range_m();
+    let best = (1..400)
+        .map(|i| at(lo + (hi - lo) * i as f64 / 400.0))
+        .fold(f64::INFINITY, f64::min);
+    eprintln!("advised {level:.3} m: ratio {ratio:.4}; best of 400 levels {best:.4}");
+    assert!(
+        ratio <= best * 1.5 + 0.01,
+        "advice {ratio} against the best {best}"
+    );
+}

@@ -1,12 +1,13 @@
 #!/usr/bin/env python3
-"""Reader of paroll roll databases (.prdb, format version 1), written from docs/database.md alone.
+"""Reader of paroll roll databases (.prdb, format version 2), written from docs/database.md alone.
 
 Reads the 512-byte preamble, verifies the preamble's and every section's SHA-256 (hashlib),
 parses the header JSON, maps the seven arrays with numpy.memmap (no copy) and prints one polar
-plot (NR 667 Sec 1 [4.2.2]: one condition, Tz and Hs; speeds x headings).
+plot (NR 667 Sec 1 [4.2.2]: one device state, condition, Tz and Hs; speeds x headings).
 
-    python3 tools/prdb.py FILE                      # summary: grid, counts by status
+    python3 tools/prdb.py FILE                      # summary: grid, device states, counts
     python3 tools/prdb.py FILE --plot G T H         # polar plot of condition G, Tz T, Hs H
+    python3 tools/prdb.py FILE --plot G T H --state S  # ... of device state S (index or name)
     python3 tools/prdb.py FILE --plot G T H --json  # the same as JSON (NaN as null)
 
 Needs numpy (python3 -m pip install numpy). Exit status 1 with the reason on stderr for a file
@@ -23,7 +24,7 @@ import sys
 import numpy as np
 
 MAGIC = b"PARODB\x00\x01"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
 BYTE_ORDER_MARK = 0x01020304
 PREAMBLE_LEN = 512
 TABLE_OFFSET = 32
@@ -103,8 +104,11 @@ def open_prdb(path):
     _, hoff, hlen, _ = table[0]
     header = json.loads(data[hoff : hoff + hlen].decode("utf-8"))
     axes = header["axes"]
+    if not axes.get("device_states"):
+        raise NotADatabase(f"{path}: axes.device_states is empty (at least one device state)")
     cells = (
-        len(axes["conditions"])
+        len(axes["device_states"])
+        * len(axes["conditions"])
         * len(axes["tz_s"])
         * len(axes["hs_m"])
         * len(axes["speeds_kn"])
@@ -121,13 +125,29 @@ def open_prdb(path):
     return header, arrays
 
 
-def plot_range(header, g, t, h):
-    """The cell range of the polar plot (g, t, h): NV*NB cells, speed-major."""
+def state_index(header, state):
+    """The index of device state `state` (an index or a name) in the header."""
+    names = [st["name"] for st in header["axes"]["device_states"]]
+    if state in names:
+        return names.index(state)
+    try:
+        s = int(state)
+    except ValueError:
+        raise NotADatabase(f"no device state {state!r} (have {names})")
+    if not 0 <= s < len(names):
+        raise NotADatabase(f"device state {s} is outside the grid ({len(names)} states)")
+    return s
+
+
+def plot_range(header, s, g, t, h):
+    """The cell range of the polar plot (s, g, t, h): NV*NB cells, speed-major, at
+    (((((s*NG + g)*NT + t)*NHs + h)*NV + v)*NB + b)."""
     a = header["axes"]
+    ns, ng = len(a["device_states"]), len(a["conditions"])
     nt, nh, nv, nb = len(a["tz_s"]), len(a["hs_m"]), len(a["speeds_kn"]), len(a["headings_deg"])
-    if not (0 <= g < len(a["conditions"]) and 0 <= t < nt and 0 <= h < nh):
-        raise NotADatabase(f"plot ({g}, {t}, {h}) is outside the grid")
-    start = ((g * nt + t) * nh + h) * nv * nb
+    if not (0 <= s < ns and 0 <= g < ng and 0 <= t < nt and 0 <= h < nh):
+        raise NotADatabase(f"plot ({s}, {g}, {t}, {h}) is outside the grid")
+    start = (((s * ng + g) * nt + t) * nh + h) * nv * nb
     return start, start + nv * nb
 
 
@@ -141,6 +161,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("file")
     ap.add_argument("--plot", nargs=3, type=int, metavar=("G", "T", "H"))
+    ap.add_argument("--state", default="0", help="device state: index or name [0]")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     try:
@@ -150,16 +171,21 @@ def main():
             counts = np.bincount(np.asarray(arrays["status"]), minlength=len(STATUS))
             print(f"{args.file}: ship {header['ship']['name']}, created {header['created']}")
             print(
-                f"grid: {len(a['conditions'])} conditions x {len(a['tz_s'])} Tz x {len(a['hs_m'])} Hs"
+                f"grid: {len(a['device_states'])} device states x {len(a['conditions'])} conditions x {len(a['tz_s'])} Tz x {len(a['hs_m'])} Hs"
                 f" x {len(a['speeds_kn'])} speeds x {len(a['headings_deg'])} headings"
             )
+            for st in a["device_states"]:
+                level = st["tank_level_m"]
+                tank = f"tank on, level {level:g} m" if st["tank"] == "on" else f"tank {st['tank']}"
+                print(f"  device state {st['name']}: {tank}, fins {st['fins']}")
             for name, c in zip(STATUS, counts):
                 print(f"  {name:<20} {int(c)}")
             return 0
         g, t, h = args.plot
-        lo, hi = plot_range(header, g, t, h)
+        st = state_index(header, args.state)
+        lo, hi = plot_range(header, st, g, t, h)
         if args.json:
-            out = {"header": header, "speeds_kn": a["speeds_kn"], "headings_deg": a["headings_deg"]}
+            out = {"header": header, "device_state": a["device_states"][st]["name"], "speeds_kn": a["speeds_kn"], "headings_deg": a["headings_deg"]}
             for name, arr in arrays.items():
                 v = arr[lo:hi]
                 out[name] = [num(x) for x in v] if v.dtype.kind == "f" else [int(x) for x in v]
@@ -167,7 +193,7 @@ def main():
             return 0
         cond = a["conditions"][g]
         print(
-            f"polar plot: condition {cond['name']} (GM {cond['gm_m']:g} m), Tz {a['tz_s'][t]:g} s,"
+            f"polar plot: device state {a['device_states'][st]['name']}, condition {cond['name']} (GM {cond['gm_m']:g} m), Tz {a['tz_s'][t]:g} s,"
             f" Hs {a['hs_m'][h]:g} m; theta_sh (deg) by speed (rows) and heading (columns)"
         )
         nb = len(a["headings_deg"])

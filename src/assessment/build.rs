@@ -20,9 +20,10 @@ use super::block::{LevelOutcome, LevelResult, assess_block};
 use super::grid::{Block, Grid};
 use super::prepared::PreparedCondition;
 use crate::database::{
-    self, Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, Failure, Journal,
-    JournalRecord, NotationCriterion, ShardInfo, ShipIdentity,
+    self, Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, DeviceStateAxis,
+    Failure, Journal, JournalRecord, NotationCriterion, ShardInfo, ShipIdentity,
 };
+use crate::devices::DeviceModels;
 use crate::rules::criterion::roll_criterion;
 use crate::ship::Ship;
 use crate::timedomain::TimeDomainError;
@@ -183,6 +184,24 @@ pub fn header(req: &BuildRequest<'_>) -> Result<DbHeader, BuildError> {
             file_sha256: database::sha256_hex(&bytes),
         },
         axes: Axes {
+            device_states: g
+                .device_states
+                .iter()
+                .map(|st| DeviceStateAxis {
+                    name: st.name.clone(),
+                    tank: st.tank,
+                    tank_level_m: st.tank_level_m,
+                    fins: st.fins,
+                    tank_gm_loss_m: g
+                        .conditions
+                        .iter()
+                        .map(|c| {
+                            DeviceModels::in_state(req.ship, c, st)
+                                .tank_gm_loss_m(c.displacement_t * 1000.0)
+                        })
+                        .collect(),
+                })
+                .collect(),
             conditions: g
                 .conditions
                 .iter()
@@ -390,21 +409,41 @@ pub fn build_database(
     let opts = &grid.options;
     let restoring = RestoringModel::new(&ship.hull, &opts.restoring, ship.rho())
         .map_err(TimeDomainError::from)?;
-    // Models of the conditions with work left (seconds each), in parallel.
-    let needed: Vec<bool> = (0..grid.conditions.len())
-        .map(|g| pending.iter().any(|b| b.condition == g))
+    // Models of the conditions with work left (seconds each), in parallel; one build per
+    // condition serves every device state (only the devices' loads differ).
+    let ng = grid.conditions.len();
+    let needed: Vec<bool> = (0..grid.device_states.len() * ng)
+        .map(|sg| pending.iter().any(|b| b.state * ng + b.condition == sg))
         .collect();
-    let prepared: Vec<Option<Result<PreparedCondition<'_>, String>>> = grid
+    let base: Vec<Option<Result<PreparedCondition<'_>, String>>> = grid
         .conditions
         .par_iter()
         .enumerate()
         .map(|(g, c)| {
-            needed[g].then(|| {
-                PreparedCondition::new(ship, c, &restoring, &opts.speeds_kn, &opts.model)
-                    .map_err(|e| format!("model of condition '{}': {e}", c.name))
+            (0..grid.device_states.len())
+                .any(|st| needed[st * ng + g])
+                .then(|| {
+                    PreparedCondition::new(ship, c, &restoring, &opts.speeds_kn, &opts.model)
+                        .map_err(|e| format!("model of condition '{}': {e}", c.name))
+                })
+        })
+        .collect();
+    // Per (state, condition), index state·NG + condition.
+    let prepared: Vec<Option<Result<PreparedCondition<'_>, String>>> = (0..needed.len())
+        .map(|sg| {
+            let (st, g) = (sg / ng, sg % ng);
+            if !needed[sg] {
+                return None;
+            }
+            base[g].as_ref().map(|p| {
+                p.clone().map(|mut p| {
+                    p.set_device_state(&grid.device_states[st]);
+                    p
+                })
             })
         })
         .collect();
+    drop(base);
     let sims: Vec<Option<Result<Vec<Simulator<'_>>, String>>> = prepared
         .iter()
         .map(|p| {
@@ -440,8 +479,8 @@ pub fn build_database(
     let new_records: Vec<(JournalRecord, f64)> = pending
         .par_iter()
         .map(|b| {
-            let prep = prepared[b.condition].as_ref();
-            let sim = sims[b.condition].as_ref();
+            let prep = prepared[b.state * ng + b.condition].as_ref();
+            let sim = sims[b.state * ng + b.condition].as_ref();
             let n_in = grid.levels_per_tz[b.tz];
             let outcome: Result<Vec<LevelResult>, String> = match (prep, sim) {
                 (Some(Ok(p)), Some(Ok(s))) if n_in > 0 => assess_block(

@@ -14,6 +14,8 @@
 
 use super::AssessmentOptions;
 use super::grid_steps;
+use crate::database::{self, DeviceSetting};
+use crate::devices::{DeviceModels, DeviceState};
 use crate::ranges;
 use crate::rules::loading;
 use crate::ship::{Condition, Ship};
@@ -215,6 +217,131 @@ impl Default for SimulationConfig {
     }
 }
 
+/// A device on or off in a `[[device_states]]` entry.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum OnOff {
+    /// Working.
+    On,
+    /// Out of service.
+    Off,
+}
+
+/// One `[[device_states]]` entry of the assessment file: a state of the ship's simulated
+/// anti-rolling devices (Sec 1 [1.2.1] PaRoll2, Sec 1 [3.2.6]), one set of polar plots of the
+/// database each. A key left out keeps the ship file's declaration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DeviceStateConfig {
+    /// The state's name (1 to 64 characters, unique), e.g. "tank 3.0 m".
+    pub name: String,
+    /// The simulated tank: "on" (default) or "off" (empty / out of service: no fluid
+    /// dynamics and no free-surface loss).
+    #[serde(default)]
+    pub tank: Option<OnOff>,
+    /// The tank's filling level with the tank on, m: `fluid_level_m` of a U-tube (above the
+    /// duct bottom), `fluid_depth_m` of a flume tank (default: the ship file's).
+    #[serde(default)]
+    pub tank_level_m: Option<f64>,
+    /// The simulated fins: "on" (default) or "off".
+    #[serde(default)]
+    pub fins: Option<OnOff>,
+}
+
+/// Longest name of a device state, characters.
+pub const MAX_DEVICE_STATE_NAME: usize = 64;
+
+/// The device states of `configs` for `ship` (the ship file's declared state if empty),
+/// each key checked against what the ship has and the tank's valid levels.
+pub fn device_states(
+    ship: &Ship,
+    configs: &[DeviceStateConfig],
+) -> Result<Vec<DeviceState>, GridError> {
+    if configs.is_empty() {
+        return Ok(vec![DeviceState::declared(ship)]);
+    }
+    if configs.len() > database::MAX_DEVICE_STATES {
+        return Err(bad(
+            "device_states",
+            format!(
+                "{} states, at most {}",
+                configs.len(),
+                database::MAX_DEVICE_STATES
+            ),
+        ));
+    }
+    let tank = DeviceModels::ship_tank(ship);
+    let fins = DeviceModels::ship_has_fins(ship);
+    let mut out: Vec<DeviceState> = Vec::with_capacity(configs.len());
+    for (k, c) in configs.iter().enumerate() {
+        let key = |f: &str| format!("device_states[{k}].{f}");
+        let n = c.name.trim();
+        if n.is_empty() || n.chars().count() > MAX_DEVICE_STATE_NAME || n != c.name {
+            return Err(bad(
+                &key("name"),
+                format!(
+                    "1 to {MAX_DEVICE_STATE_NAME} characters without leading or trailing blanks, got \"{}\"",
+                    c.name
+                ),
+            ));
+        }
+        if out.iter().any(|o| o.name == c.name) {
+            return Err(bad(&key("name"), format!("\"{}\" given twice", c.name)));
+        }
+        let (tank_setting, level) = match (&tank, c.tank, c.tank_level_m) {
+            (None, None, None) => (DeviceSetting::Absent, None),
+            (None, _, _) => {
+                return Err(bad(
+                    &key(if c.tank.is_some() {
+                        "tank"
+                    } else {
+                        "tank_level_m"
+                    }),
+                    "the ship file has no simulated tank ([anti_rolling.u_tube] or [anti_rolling.flume])",
+                ));
+            }
+            (Some(_), Some(OnOff::Off), Some(l)) => {
+                return Err(bad(
+                    &key("tank_level_m"),
+                    format!("{l} m given with tank = \"off\" (an empty tank has no level)"),
+                ));
+            }
+            (Some(_), Some(OnOff::Off), None) => (DeviceSetting::Off, None),
+            (Some(t), _, l) => {
+                let level = l.unwrap_or_else(|| t.level_m());
+                let (lo, hi) = t.level_range_m();
+                if !(level.is_finite() && level > lo && level < hi) {
+                    return Err(bad(
+                        &key("tank_level_m"),
+                        format!(
+                            "must be within {lo} < level < {hi} m (the tank's geometry), got {level}"
+                        ),
+                    ));
+                }
+                (DeviceSetting::On, Some(level))
+            }
+        };
+        let fins_setting = match (fins, c.fins) {
+            (false, None) => DeviceSetting::Absent,
+            (false, Some(_)) => {
+                return Err(bad(
+                    &key("fins"),
+                    "the ship file has no simulated fins ([anti_rolling.fins])",
+                ));
+            }
+            (true, Some(OnOff::Off)) => DeviceSetting::Off,
+            (true, _) => DeviceSetting::On,
+        };
+        out.push(DeviceState {
+            name: c.name.clone(),
+            tank: tank_setting,
+            tank_level_m: level,
+            fins: fins_setting,
+        });
+    }
+    Ok(out)
+}
+
 /// The assessment file: the grid and every option of the database build
 /// (`config/assessment.toml`, every key commented there).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -236,6 +363,9 @@ pub struct AssessmentConfig {
     pub simulation: SimulationConfig,
     /// Apply the reductions of Sec 1 [3.2.7].
     pub reductions: bool,
+    /// The states of the anti-rolling devices (Sec 1 [1.2.1]), one set of polar plots each;
+    /// none: one state, the devices as the ship file declares them.
+    pub device_states: Vec<DeviceStateConfig>,
 }
 
 impl AssessmentConfig {
@@ -264,6 +394,7 @@ impl Default for AssessmentConfig {
             realizations: RealizationsConfig::default(),
             simulation: SimulationConfig::default(),
             reductions: true,
+            device_states: Vec::new(),
         }
     }
 }
@@ -285,11 +416,15 @@ pub fn contour_hs_max_m(tz_s: f64) -> Option<f64> {
     Some(c[c.len() - 1].1)
 }
 
-/// A block: one (condition, Tz, speed, heading) over the Hs levels (indices into the axes).
+/// A block: one (device state, condition, Tz, speed, heading) over the Hs levels (indices
+/// into the axes).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct Block {
-    /// Block id: ((condition·n_tz + tz)·n_speeds + speed)·n_headings + heading.
+    /// Block id: (((state·n_conditions + condition)·n_tz + tz)·n_speeds + speed)·n_headings
+    /// + heading.
     pub id: u64,
+    /// Device state index.
+    pub state: usize,
     /// Condition index.
     pub condition: usize,
     /// Tz index.
@@ -303,6 +438,8 @@ pub struct Block {
 /// The resolved grid of an assessment: its axes, options and blocks.
 #[derive(Debug, Clone)]
 pub struct Grid {
+    /// The device states (Sec 1 [1.2.1]), at least one.
+    pub device_states: Vec<DeviceState>,
     /// The loading conditions, by increasing GM.
     pub conditions: Vec<Condition>,
     /// Tz, s, increasing.
@@ -492,7 +629,9 @@ impl Grid {
             mesh_panels: sc.mesh_panels,
         };
         options.reductions = c.reductions;
+        let device_states = device_states(ship, &c.device_states)?;
         let grid = Grid {
+            device_states,
             conditions,
             tz_s,
             hs_m,
@@ -510,15 +649,42 @@ impl Grid {
         Ok(grid)
     }
 
-    /// Number of blocks: conditions × Tz × speeds × headings.
+    /// Keeps only the device states named in `names` (in the grid's order; the command line's
+    /// `--device-state`); refuses a name the grid does not have. Empty: all kept.
+    pub fn select_device_states(&mut self, names: &[String]) -> Result<(), GridError> {
+        if names.is_empty() {
+            return Ok(());
+        }
+        for n in names {
+            if !self.device_states.iter().any(|s| &s.name == n) {
+                return Err(bad(
+                    "--device-state",
+                    format!(
+                        "no device state \"{n}\" (have {})",
+                        self.device_states
+                            .iter()
+                            .map(|s| format!("\"{}\"", s.name))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ),
+                ));
+            }
+        }
+        self.device_states.retain(|s| names.contains(&s.name));
+        Ok(())
+    }
+
+    /// Number of blocks: device states × conditions × Tz × speeds × headings.
     pub fn n_blocks(&self) -> usize {
-        self.conditions.len()
+        self.device_states.len()
+            * self.conditions.len()
             * self.tz_s.len()
             * self.options.speeds_kn.len()
             * self.options.headings_deg.len()
     }
 
-    /// Number of cells (conditions × Tz × Hs × speeds × headings), outside the contour included.
+    /// Number of cells (states × conditions × Tz × Hs × speeds × headings), outside the
+    /// contour included.
     pub fn n_cells(&self) -> usize {
         self.n_blocks() * self.hs_m.len()
     }
@@ -528,12 +694,14 @@ impl Grid {
         let nb = self.options.headings_deg.len() as u64;
         let nv = self.options.speeds_kn.len() as u64;
         let nt = self.tz_s.len() as u64;
+        let ng = self.conditions.len() as u64;
         Block {
             id,
             heading: (id % nb) as usize,
             speed: (id / nb % nv) as usize,
             tz: (id / nb / nv % nt) as usize,
-            condition: (id / nb / nv / nt) as usize,
+            condition: (id / nb / nv / nt % ng) as usize,
+            state: (id / nb / nv / nt / ng) as usize,
         }
     }
 
@@ -542,15 +710,17 @@ impl Grid {
         (0..self.n_blocks() as u64).map(|id| self.block(id))
     }
 
-    /// The database cell index of (block, Hs level `h`): ((((g·NT + t)·NHs + h)·NV + v)·NB + b),
-    /// so that one (GM, Tz, Hs) polar plot is contiguous.
+    /// The database cell index of (block, Hs level `h`):
+    /// (((((s·NG + g)·NT + t)·NHs + h)·NV + v)·NB + b), so that one (state, GM, Tz, Hs) polar
+    /// plot is contiguous ([`crate::database::Dims::index`]).
     pub fn cell_index(&self, b: &Block, h: usize) -> u64 {
-        let (nt, nh) = (self.tz_s.len(), self.hs_m.len());
+        let (ng, nt, nh) = (self.conditions.len(), self.tz_s.len(), self.hs_m.len());
         let (nv, nb) = (
             self.options.speeds_kn.len(),
             self.options.headings_deg.len(),
         );
-        ((((b.condition * nt + b.tz) * nh + h) * nv + b.speed) * nb + b.heading) as u64
+        (((((b.state * ng + b.condition) * nt + b.tz) * nh + h) * nv + b.speed) * nb + b.heading)
+            as u64
     }
 
     /// Expected cost of a block in simulated hours, all levels simulated.

@@ -14,6 +14,7 @@
 //! and is shared by all speeds ([`MotionModel::at_speed`]); the equilibrium and the wave input of
 //! a run are milliseconds, the run itself about half a second per simulated hour.
 
+use crate::devices::{DeviceModels, DeviceState};
 use crate::ship::{Condition, Ship};
 use crate::timedomain::TimeDomainError;
 use crate::timedomain::input::WaveInput;
@@ -89,6 +90,16 @@ impl<'s> PreparedCondition<'s> {
             speeds_kn: speeds_kn.to_vec(),
             models,
         })
+    }
+
+    /// Sets the anti-rolling devices of the model of every speed to those of `state`
+    /// (Sec 1 [1.2.1]; [`DeviceModels::in_state`]): the hydrodynamics are shared, only the
+    /// devices' loads change, so one build of the condition serves every device state.
+    pub fn set_device_state(&mut self, state: &DeviceState) {
+        let devices = DeviceModels::in_state(self.ship, &self.condition, state);
+        for m in &mut self.models {
+            m.devices = devices.clone();
+        }
     }
 
     /// The motion model at speed index `v`.

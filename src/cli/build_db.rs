@@ -46,6 +46,10 @@ pub struct BuildDbArgs {
     /// "nr667" (the GM steps of Sec 1 [2.1]) or "booklet" (every condition of the ship file).
     #[arg(long = "condition")]
     pub conditions: Option<Vec<String>>,
+    /// Narrow the grid: a device state of the assessment file's `[[device_states]]` by name
+    /// (repeat for several; Sec 1 [1.2.1]).
+    #[arg(long = "device-state")]
+    pub device_states: Vec<String>,
     /// Narrow the grid: Tz values, s (comma-separated).
     #[arg(long = "tz-s", value_delimiter = ',', conflicts_with = "tp_s")]
     pub tz_s: Option<Vec<f64>>,
@@ -225,7 +229,7 @@ fn print_summary(s: &BuildSummary, shard: Option<&ShardInfo>) {
         println!("  shard {}/{} of the grid", sh.index + 1, sh.count);
     }
     println!(
-        "  blocks (condition × Tz × speed × heading): {} in the grid, {} in this build ({} resumed from the journal, {} run now)",
+        "  blocks (device state × condition × Tz × speed × heading): {} in the grid, {} in this build ({} resumed from the journal, {} run now)",
         s.blocks_total, s.blocks_in_build, s.blocks_resumed, s.blocks_run
     );
     println!(
@@ -272,7 +276,8 @@ pub fn run(args: &BuildDbArgs, out: &Output) -> anyhow::Result<()> {
     }
     let cfg = config(args)?;
     let ship = Ship::load(&args.ship)?;
-    let grid = Grid::new(&ship, &cfg)?;
+    let mut grid = Grid::new(&ship, &cfg)?;
+    grid.select_device_states(&args.device_states)?;
     let mut warnings = Vec::new();
     let o = &grid.options;
     if o.realizations < 20 {

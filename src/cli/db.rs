@@ -54,6 +54,10 @@ pub struct PlotArgs {
     /// Lashing notation: index into the database's criteria (0-based) [0].
     #[arg(long, default_value_t = 0)]
     pub notation: usize,
+    /// The anti-rolling device state (a name of `paroll db info`) [the first]; with --all,
+    /// every state unless one is given.
+    #[arg(long = "device-state")]
+    pub device_state: Option<String>,
     /// Every plot of the database, with an index page (index.md and index.html).
     #[arg(long)]
     pub all: bool,
@@ -90,6 +94,30 @@ pub struct QueryArgs {
     /// The worst of the neighbouring plots and cells instead of the closest.
     #[arg(long)]
     pub conservative: bool,
+    /// The anti-rolling device state (a name of `paroll db info`) [the first].
+    #[arg(long = "device-state")]
+    pub device_state: Option<String>,
+}
+
+/// The index of the device state `name` in `db` (none: the first), or an error listing the
+/// states the file has.
+fn state_index(db: &Database, name: Option<&str>) -> anyhow::Result<usize> {
+    match name {
+        None => Ok(0),
+        Some(n) => db.device_state_index(n).ok_or_else(|| {
+            anyhow::anyhow!(
+                "--device-state \"{n}\": {} has the device states {}",
+                db.path().display(),
+                db.header()
+                    .axes
+                    .device_states
+                    .iter()
+                    .map(|s| format!("\"{}\"", s.name))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            )
+        }),
+    }
 }
 
 fn verdict_word(v: Verdict) -> &'static str {
@@ -162,7 +190,26 @@ fn info(path: &Path, out: &Output) -> anyhow::Result<()> {
         if let Some(sh) = &h.shard {
             println!("  shard {}/{} of a cluster build", sh.index + 1, sh.count);
         }
-        println!("  loading conditions (GM axis):");
+        println!("  device states (Sec 1 [1.2.1]; one set of polar plots each):");
+        for st in &a.device_states {
+            let tank = match (st.tank, st.tank_level_m) {
+                (paroll::database::DeviceSetting::On, Some(l)) => {
+                    format!("tank on, level {l:.3} m")
+                }
+                (t, _) => format!("tank {}", t.name()),
+            };
+            println!(
+                "    {:<24} {tank}, fins {}; tank free-surface GM loss per condition, m: {}",
+                st.name,
+                st.fins.name(),
+                st.tank_gm_loss_m
+                    .iter()
+                    .map(|x| format!("{x:.3}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+        }
+        println!("  loading conditions (GM axis, without the tanks' free surface):");
         for c in &a.conditions {
             println!(
                 "    {:<36} GM {:6.3} m  draft {:6.3} m",
@@ -211,9 +258,10 @@ fn info(path: &Path, out: &Output) -> anyhow::Result<()> {
             }
         );
         for f in h.failures.iter().take(10) {
-            let (g, t, hh, v, b) = db.dims().coords(f.cell as usize);
+            let (st, g, t, hh, v, b) = db.dims().coords(f.cell as usize);
             println!(
-                "  failed: {} Tz {} Hs {} {} kn β {}°: {}",
+                "  failed: [{}] {} Tz {} Hs {} {} kn β {}°: {}",
+                a.device_states[st].name,
                 a.conditions[g].name,
                 a.tz_s[t],
                 a.hs_m[hh],
@@ -228,9 +276,10 @@ fn info(path: &Path, out: &Output) -> anyhow::Result<()> {
     })
 }
 
-/// The picture of plot (g, t, h) for notation `n`, saved under `dir`.
+/// The picture of plot (s, g, t, h) for notation `n`, saved under `dir`.
 fn draw(
     db: &Database,
+    s: usize,
     g: usize,
     t: usize,
     h: usize,
@@ -238,7 +287,7 @@ fn draw(
     dir: &Path,
 ) -> anyhow::Result<Vec<PathBuf>> {
     let head = db.header();
-    let view = db.plot(g, t, h);
+    let view = db.plot(s, g, t, h);
     let crit = head.criteria.get(n).ok_or_else(|| {
         anyhow::anyhow!(
             "--notation {n}: the database has {} criteria",
@@ -256,8 +305,18 @@ fn draw(
         .pointer("/assessment/simulation/duration_s")
         .and_then(|v| v.as_f64())
         .unwrap_or(0.0);
+    let states = &head.axes.device_states;
+    // The state is named when the file has several (one state: the ship as declared).
+    let state_label = if states.len() > 1 {
+        format!(" — devices: {}", states[s].name)
+    } else {
+        String::new()
+    };
     let fig = PolarPlot {
-        title: format!("{} — {} (GM {:.2} m)", head.ship.name, cond.name, cond.gm_m),
+        title: format!(
+            "{} — {} (GM {:.2} m){state_label}",
+            head.ship.name, cond.name, cond.gm_m
+        ),
         subtitle: format!(
             "Hs {} m, Tz {:.2} s (Tp {:.2} s), {runs} × {dur:.0} s per cell — θsh limit θPR/γPR = {limit:.1}° ({}) — from the database",
             view.hs_m,
@@ -270,10 +329,13 @@ fn draw(
         ship_now: None,
         label_cells: true,
     };
-    let stem = format!(
+    let mut stem = format!(
         "polar_gm{:.2}_hs{:.1}_tz{:.2}",
         cond.gm_m, view.hs_m, view.tz_s
     );
+    if states.len() > 1 {
+        stem = format!("{}_{stem}", file_stem(&states[s].name));
+    }
     Ok(plots::save(&fig, dir, &stem)?)
 }
 
@@ -284,18 +346,25 @@ pub fn run_plot(args: &PlotArgs, out: &Output) -> anyhow::Result<()> {
     let mut written = Vec::new();
     let mut index = Vec::new();
     if args.all {
-        for g in 0..d.n_conditions {
-            for t in 0..d.n_tz {
-                for h in 0..d.n_hs {
-                    let view = db.plot(g, t, h);
-                    if view.status.iter().all(|&s| {
-                        s == CellStatus::OutsideContour as u8 || s == CellStatus::NotComputed as u8
-                    }) {
-                        continue;
+        let states: Vec<usize> = match &args.device_state {
+            Some(n) => vec![state_index(&db, Some(n))?],
+            None => (0..d.n_states).collect(),
+        };
+        for &st in &states {
+            for g in 0..d.n_conditions {
+                for t in 0..d.n_tz {
+                    for h in 0..d.n_hs {
+                        let view = db.plot(st, g, t, h);
+                        if view.status.iter().all(|&s| {
+                            s == CellStatus::OutsideContour as u8
+                                || s == CellStatus::NotComputed as u8
+                        }) {
+                            continue;
+                        }
+                        let files = draw(&db, st, g, t, h, args.notation, &args.out)?;
+                        index.push((st, g, view.tz_s, view.hs_m, files.clone()));
+                        written.extend(files);
                     }
-                    let files = draw(&db, g, t, h, args.notation, &args.out)?;
-                    index.push((g, view.tz_s, view.hs_m, files.clone()));
-                    written.extend(files);
                 }
             }
         }
@@ -313,9 +382,11 @@ pub fn run_plot(args: &PlotArgs, out: &Output) -> anyhow::Result<()> {
         for (v, what) in [(gm, "--gm-m"), (hs, "--hs-m"), (tz, "--tz-s/--tp-s")] {
             anyhow::ensure!(v.is_finite() && v > 0.0, "{what} must be > 0, got {v}");
         }
-        let c = db.closest_plot(gm, tz, hs);
+        let st = state_index(&db, args.device_state.as_deref())?;
+        let c = db.closest_plot(st, gm, tz, hs);
         written = draw(
             &db,
+            st,
             c.condition.index,
             c.tz.index,
             c.hs.index,
@@ -332,7 +403,7 @@ pub fn run_plot(args: &PlotArgs, out: &Output) -> anyhow::Result<()> {
 
 fn write_index(
     db: &Database,
-    plots: &[(usize, f64, f64, Vec<PathBuf>)],
+    plots: &[(usize, usize, f64, f64, Vec<PathBuf>)],
     dir: &Path,
 ) -> anyhow::Result<()> {
     let h = db.header();
@@ -342,28 +413,31 @@ fn write_index(
             .unwrap_or_default()
     };
     let mut md = format!(
-        "# Polar plots (NR 667 Sec 1 [4.2]) — {}\n\nDatabase created {}; one plot per loading condition, Tz and Hs (Sec 1 [4.2.2]); dark cells do not meet θsh < θPR/γPR (Sec 1 [4.1.1]).\n\n| condition | GM m | Tz s | Hs m | picture |\n|---|---|---|---|---|\n",
+        "# Polar plots (NR 667 Sec 1 [4.2]) — {}\n\nDatabase created {}; one plot per device state, loading condition, Tz and Hs (Sec 1 [1.2.1], [4.2.2]); dark cells do not meet θsh < θPR/γPR (Sec 1 [4.1.1]).\n\n| device state | condition | GM m | Tz s | Hs m | picture |\n|---|---|---|---|---|---|\n",
         h.ship.name, h.created
     );
     let mut html = format!(
-        "<!doctype html><meta charset=\"utf-8\"><title>Polar plots — {0}</title><h1>Polar plots (NR 667 Sec 1 [4.2]) — {0}</h1><table><tr><th>condition</th><th>GM m</th><th>Tz s</th><th>Hs m</th><th>picture</th></tr>",
+        "<!doctype html><meta charset=\"utf-8\"><title>Polar plots — {0}</title><h1>Polar plots (NR 667 Sec 1 [4.2]) — {0}</h1><table><tr><th>device state</th><th>condition</th><th>GM m</th><th>Tz s</th><th>Hs m</th><th>picture</th></tr>",
         html_escape(&h.ship.name)
     );
-    for (g, tz, hs, files) in plots {
+    for (st, g, tz, hs, files) in plots {
         let c = &h.axes.conditions[*g];
+        let state = &h.axes.device_states[*st].name;
         let png = files
             .iter()
             .find(|f| f.extension().is_some_and(|e| e == "png"))
             .map(name)
             .unwrap_or_default();
         md.push_str(&format!(
-            "| {} | {:.3} | {tz:.2} (Tp {:.2}) | {hs} | [{png}]({png}) |\n",
+            "| {} | {} | {:.3} | {tz:.2} (Tp {:.2}) | {hs} | [{png}]({png}) |\n",
+            state.replace('|', "\\|"),
             c.name.replace('|', "\\|"),
             c.gm_m,
             tz * PM_TP_OVER_TZ
         ));
         html.push_str(&format!(
-            "<tr><td>{}</td><td>{:.3}</td><td>{tz:.2}</td><td>{hs}</td><td><a href=\"{png}\"><img src=\"{png}\" width=\"240\"></a></td></tr>",
+            "<tr><td>{}</td><td>{}</td><td>{:.3}</td><td>{tz:.2}</td><td>{hs}</td><td><a href=\"{png}\"><img src=\"{png}\" width=\"240\"></a></td></tr>",
+            html_escape(state),
             html_escape(&c.name),
             c.gm_m
         ));
@@ -377,6 +451,13 @@ fn write_index(
             .map_err(|e| anyhow::anyhow!("cannot write {}: {e}", p.display()))?;
     }
     Ok(())
+}
+
+/// A device-state name as part of a file name: letters and digits kept, the rest `-`.
+fn file_stem(name: &str) -> String {
+    name.chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect()
 }
 
 fn html_escape(s: &str) -> String {
@@ -412,7 +493,9 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
         args.notation,
         h.criteria.len()
     );
+    let state = state_index(&db, args.device_state.as_deref())?;
     let q = Query {
+        device_state: state,
         gm_m: args.gm_m,
         tz_s: tz,
         hs_m: args.hs_m,
@@ -428,7 +511,7 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
     let doc = serde_json::json!({
         "query": {"gm_m": args.gm_m, "tz_s": tz, "hs_m": args.hs_m, "heading_deg": args.heading_deg,
                   "speed_kn": args.speed_kn, "conservative": args.conservative},
-        "plot": {"condition": cond.name, "gm_m": p.condition.value, "gm_distance_m": p.condition.distance,
+        "plot": {"device_state": a.device_states[p.device_state].name, "condition": cond.name, "gm_m": p.condition.value, "gm_distance_m": p.condition.distance,
                  "tz_s": p.tz.value, "tz_distance_s": p.tz.distance, "hs_m": p.hs.value, "hs_distance_m": p.hs.distance,
                  "moved_inside_contour": p.flags.has(paroll::database::LookupFlags::HS_MOVED_INSIDE_CONTOUR)},
         "cell": {"heading_deg": a.headings_deg[r.heading_index], "speed_kn": a.speeds_kn[r.speed_index],
@@ -457,6 +540,14 @@ pub fn run_query(args: &QueryArgs, out: &Output) -> anyhow::Result<()> {
                 ""
             }
         );
+        if a.device_states.len() > 1 {
+            println!(
+                "  device state: {} ({} of the database's {})",
+                a.device_states[p.device_state].name,
+                p.device_state + 1,
+                a.device_states.len()
+            );
+        }
         println!(
             "  {}: {} (GM {:.3} m, {:+.3} m), Tz {:.2} s ({:+.2} s), Hs {} m ({:+.2} m){}",
             if args.conservative {

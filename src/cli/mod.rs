@@ -30,6 +30,7 @@ pub mod polar;
 pub mod rao;
 pub mod seastates;
 pub mod simulate;
+pub mod tank_guidance;
 pub mod waves;
 
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand};
@@ -217,6 +218,9 @@ pub enum Command {
     Waves(waves::WavesArgs),
     /// Linear RAOs by strip theory (frequency domain, App 2 [3.2.2]).
     Rao(rao::RaoArgs),
+    /// Operating guidance of an anti-roll tank (Sec 1 [3.2.6]): the filling level that
+    /// minimises roll, per loading condition and wave encounter period; table and figure.
+    TankGuidance(tank_guidance::TankGuidanceArgs),
     /// One non-linear time-domain simulation of heave, roll and pitch (Sec 1 [3.1]) in an
     /// NR 667 sea or a regular wave: roll statistics, record (CSV) and figure.
     Simulate(simulate::SimulateArgs),
@@ -301,6 +305,7 @@ pub fn main() -> ExitCode {
         Command::Seastates(a) => seastates::run(a, &out),
         Command::Waves(a) => waves::run(a, &out),
         Command::Rao(a) => rao::run(a, &out),
+        Command::TankGuidance(a) => tank_guidance::run(a, &out),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

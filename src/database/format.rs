@@ -1,10 +1,10 @@
-//! The byte layout of a `.prdb` file (format version 1), its encoding and its validation.
+//! The byte layout of a `.prdb` file (format version 2), its encoding and its validation.
 //! `docs/database.md` is the reference; the constants here are the numbers it gives.
 //!
 //! ```text
 //! offset  size  field
 //!      0     8  magic b"PARODB\0\x01"
-//!      8     4  format version, u32 LE (1)
+//!      8     4  format version, u32 LE (2)
 //!     12     4  byte-order mark, u32 LE 0x01020304 (bytes 04 03 02 01)
 //!     16     4  section count, u32 LE (8)
 //!     20     4  reserved, zero
@@ -26,11 +26,13 @@ use std::path::Path;
 
 /// The first 8 bytes of every `.prdb` file.
 pub const MAGIC: [u8; 8] = *b"PARODB\0\x01";
-/// The format version this program writes and reads.
-pub const FORMAT_VERSION: u32 = 1;
+/// The format version this program writes and reads. Version 2 added the device-state axis
+/// (`axes.device_states` of the header, the slowest index of the cells); a version 1 file
+/// (no device states) is refused: rebuild it with `paroll build-db`.
+pub const FORMAT_VERSION: u32 = 2;
 /// The byte-order mark, written little-endian (bytes `04 03 02 01`).
 pub const BYTE_ORDER_MARK: u32 = 0x0102_0304;
-/// Number of sections in format version 1.
+/// Number of sections (format versions 1 and 2).
 pub const SECTION_COUNT: usize = 8;
 /// Bytes of one section-table entry.
 pub const SECTION_ENTRY_LEN: usize = 56;
@@ -43,7 +45,7 @@ pub const PREAMBLE_LEN: usize = PREAMBLE_HASH_OFFSET + 32;
 /// Alignment of every section from the file start, bytes.
 pub const ALIGN: usize = 64;
 
-/// The sections of format version 1, in file order: (kind code, name, element size in bytes;
+/// The sections of format version 2, in file order: (kind code, name, element size in bytes;
 /// 0 for the JSON header).
 pub const SECTIONS: [(u32, &str, usize); SECTION_COUNT] = [
     (1, "header", 0),
@@ -205,7 +207,7 @@ pub(crate) fn validate(path: &Path, bytes: &[u8]) -> Result<Layout, DbError> {
     let count = u32_at(bytes, 16) as usize;
     if count != SECTION_COUNT || u32_at(bytes, 20) != 0 {
         return Err(corrupt(format!(
-            "section count {count} (version 1 has {SECTION_COUNT}) or reserved field not zero"
+            "section count {count} (version {FORMAT_VERSION} has {SECTION_COUNT}) or reserved field not zero"
         )));
     }
     let mut sections: [Range<usize>; SECTION_COUNT] = Default::default();

@@ -180,21 +180,14 @@ fn header_bytes(fingerprint: &[u8]) -> Vec<u8> {
     h
 }
 
-/// What differs between two fingerprints: the top-level JSON keys if both are JSON objects,
-/// else their SHA-256.
+/// What differs between two fingerprints: the JSON keys that differ (nested objects followed
+/// two levels down, `axes.device_states`), with the names of the entries of a list of named
+/// objects (the device states, the conditions) on both sides; their SHA-256 if not JSON.
 fn fingerprint_difference(old: &[u8], new: &[u8]) -> String {
     let parse = |b: &[u8]| serde_json::from_slice::<serde_json::Value>(b).ok();
-    if let (Some(serde_json::Value::Object(a)), Some(serde_json::Value::Object(b))) =
-        (parse(old), parse(new))
-    {
-        let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
-        keys.sort();
-        keys.dedup();
-        let differ: Vec<&str> = keys
-            .into_iter()
-            .filter(|k| a.get(*k) != b.get(*k))
-            .map(|k| k.as_str())
-            .collect();
+    if let (Some(a), Some(b)) = (parse(old), parse(new)) {
+        let mut differ = Vec::new();
+        json_differences(&a, &b, "", 0, &mut differ);
         if !differ.is_empty() {
             return format!(
                 "{} differ; finish with the original options or delete the journal to start again",
@@ -207,6 +200,54 @@ fn fingerprint_difference(old: &[u8], new: &[u8]) -> String {
         super::sha256_hex(old),
         super::sha256_hex(new)
     )
+}
+
+/// The names of a list of objects with a `name` field (`["tank 2 m", "tank off"]`).
+fn names_of(v: &serde_json::Value) -> Option<String> {
+    let list = v.as_array()?;
+    let names: Option<Vec<String>> = list
+        .iter()
+        .map(|e| e.get("name")?.as_str().map(|n| format!("\"{n}\"")))
+        .collect();
+    names.map(|n| format!("[{}]", n.join(", ")))
+}
+
+/// Appends to `out` the paths under `prefix` where `a` and `b` differ.
+fn json_differences(
+    a: &serde_json::Value,
+    b: &serde_json::Value,
+    prefix: &str,
+    depth: usize,
+    out: &mut Vec<String>,
+) {
+    use serde_json::Value;
+    if a == b {
+        return;
+    }
+    match (a, b) {
+        (Value::Object(x), Value::Object(y)) if depth < 2 => {
+            let mut keys: Vec<&String> = x.keys().chain(y.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            for k in keys {
+                let path = if prefix.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{prefix}.{k}")
+                };
+                match (x.get(k), y.get(k)) {
+                    (Some(p), Some(q)) => json_differences(p, q, &path, depth + 1, out),
+                    _ => out.push(path),
+                }
+            }
+        }
+        _ => match (names_of(a), names_of(b)) {
+            (Some(p), Some(q)) if p != q => {
+                out.push(format!("{prefix} (journal {p}, now {q})"));
+            }
+            _ => out.push(prefix.to_string()),
+        },
+    }
 }
 
 impl Journal {

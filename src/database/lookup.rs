@@ -90,6 +90,8 @@ impl LookupFlags {
     pub const SPEED_ABOVE_TOP: u16 = 1 << 10;
     /// A query fell exactly halfway between two grid values on some axis: the larger taken.
     pub const TIE: u16 = 1 << 11;
+    /// The device-state index is not one of the database's states: no verdict.
+    pub const DEVICE_STATE_OUT_OF_RANGE: u16 = 1 << 12;
 
     /// True if every bit of `bits` is set.
     pub fn has(self, bits: u16) -> bool {
@@ -98,7 +100,11 @@ impl LookupFlags {
 
     /// True if the query could not be answered at all (non-finite, out of range, notation).
     pub fn refused(self) -> bool {
-        self.0 & (Self::NON_FINITE_QUERY | Self::OUT_OF_RANGE_QUERY | Self::NOTATION_OUT_OF_RANGE)
+        self.0
+            & (Self::NON_FINITE_QUERY
+                | Self::OUT_OF_RANGE_QUERY
+                | Self::NOTATION_OUT_OF_RANGE
+                | Self::DEVICE_STATE_OUT_OF_RANGE)
             != 0
     }
 }
@@ -121,6 +127,8 @@ pub struct AxisChoice {
 /// The polar plot a query is answered from (Sec 1 [4.3.3]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlotChoice {
+    /// The device state (index of `axes.device_states`).
+    pub device_state: usize,
     /// The loading condition (GM axis).
     pub condition: AxisChoice,
     /// The Tz.
@@ -136,6 +144,8 @@ pub struct PlotChoice {
 /// A query: the sea state, the relative wave direction and the speed, for one notation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Query {
+    /// Index of the device state in the header's `axes.device_states` (Sec 1 [1.2.1]).
+    pub device_state: usize,
     /// Actual GM, m.
     pub gm_m: f64,
     /// Actual zero up-crossing period Tz, s.
@@ -247,13 +257,22 @@ impl Database {
     /// outside the contour, the nearest Hs inside at that condition and Tz, flagged. Never
     /// panics: a NaN value gives index 0 and a NaN distance (use [`Database::lookup`] for a
     /// verdict, which refuses it).
-    pub fn closest_plot(&self, gm_m: f64, tz_s: f64, hs_m: f64) -> PlotChoice {
+    ///
+    /// `device_state` is an index of `axes.device_states`; one outside gives state 0 and the
+    /// flag [`LookupFlags::DEVICE_STATE_OUT_OF_RANGE`].
+    pub fn closest_plot(&self, device_state: usize, gm_m: f64, tz_s: f64, hs_m: f64) -> PlotChoice {
         let a = &self.header().axes;
         let d = self.dims();
+        let mut flags = 0u16;
+        let s = if device_state < d.n_states {
+            device_state
+        } else {
+            flags |= LookupFlags::DEVICE_STATE_OUT_OF_RANGE;
+            0
+        };
         let g = nearest(&self.gm_m, gm_m);
         let t = nearest(&a.tz_s, tz_s);
         let h = nearest(&a.hs_m, hs_m);
-        let mut flags = 0u16;
         if g.outside {
             flags |= LookupFlags::GM_OUTSIDE_GRID;
         }
@@ -266,7 +285,7 @@ impl Database {
         if g.tie || t.tie || h.tie {
             flags |= LookupFlags::TIE;
         }
-        let p = (g.index * d.n_tz + t.index) * d.n_hs + h.index;
+        let p = d.plot_index(s, g.index, t.index, h.index);
         let mut hs = h;
         if !self.inside[p] {
             let q = self.nearest_inside[p];
@@ -278,6 +297,7 @@ impl Database {
             }
         }
         PlotChoice {
+            device_state: s,
             condition: g,
             tz: t,
             hs,
@@ -325,9 +345,11 @@ impl Database {
         if bh.tie || vs.tie {
             flags |= LookupFlags::TIE;
         }
-        let plot = self.closest_plot(q.gm_m, q.tz_s, q.hs_m);
+        let plot = self.closest_plot(q.device_state, q.gm_m, q.tz_s, q.hs_m);
         flags |= plot.flags.0;
+        let s = plot.device_state;
         let cell = d.index(
+            s,
             plot.condition.index,
             plot.tz.index,
             plot.hs.index,
@@ -370,7 +392,7 @@ impl Database {
         for g in pair(gb) {
             for t in pair(tb) {
                 for h0 in pair(hb) {
-                    let gt = (g * d.n_tz + t) * d.n_hs;
+                    let gt = d.plot_index(s, g, t, 0);
                     let mut h = h0;
                     if !self.inside[gt + h0] {
                         let n = self.nearest_inside[gt + h0];
@@ -383,7 +405,7 @@ impl Database {
                     }
                     for v in pair(vb) {
                         for b in pair(bb) {
-                            let i = d.index(g, t, h, v, b);
+                            let i = d.index(s, g, t, h, v, b);
                             let th = theta[i];
                             let st =
                                 CellStatus::from_u8(status[i]).unwrap_or(CellStatus::NotComputed);
@@ -410,7 +432,7 @@ impl Database {
             }
         }
         if let Some(w) = worst {
-            let (g, t, h, v, b) = d.coords(w.cell);
+            let (_, g, t, h, v, b) = d.coords(w.cell);
             out.theta_sh_deg = self.theta_sh_deg(w.cell);
             out.status = self.status(w.cell);
             out.limit_deg = cr.limit_deg[g];

@@ -15,11 +15,15 @@
 //! (`tools/prdb.py`): another program reads the file from that document alone.
 //!
 //! ## Grid and cell index
-//! The grid is loading conditions (GM, Sec 1 [3.2.4]) × Tz × Hs (Sec 1 [3.2.1]) × speed V
-//! (Sec 1 [3.2.3]) × heading β (Sec 1 [3.2.2]). Cell `i` of condition `g`, Tz `t`, Hs `h`,
-//! speed `v`, heading `b` is
-//! `i = ((((g·NT + t)·NHs + h)·NV + v)·NB + b)` ([`Dims::index`]): one (GM, Tz, Hs) polar plot
-//! is NV·NB contiguous cells, speed-major.
+//! The grid is device states (Sec 1 [1.2.1] PaRoll2: a tank's filling level or out of service,
+//! fins on or off; one state for a ship without simulated devices) × loading conditions (GM,
+//! Sec 1 [3.2.4]) × Tz × Hs (Sec 1 [3.2.1]) × speed V (Sec 1 [3.2.3]) × heading β
+//! (Sec 1 [3.2.2]). Cell `i` of device state `s`, condition `g`, Tz `t`, Hs `h`, speed `v`,
+//! heading `b` is
+//! `i = (((((s·NG + g)·NT + t)·NHs + h)·NV + v)·NB + b)` ([`Dims::index`]): one
+//! (state, GM, Tz, Hs) polar plot is NV·NB contiguous cells, speed-major. The loading
+//! conditions and the criteria are those of every state (the tank's contents are the
+//! booklet's: a state changes the devices' dynamics, not the condition's mass or G).
 //!
 //! ## Units
 //! GM and drafts m, Tz s, Hs m, headings deg (β = 0° following seas, 180° head seas), speeds kn;
@@ -162,9 +166,68 @@ pub struct ConditionAxis {
     pub draft_m: f64,
 }
 
-/// The five axes of the grid; each strictly increasing and finite.
+/// Whether an anti-rolling device is fitted and, if so, working in a device state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DeviceSetting {
+    /// The ship file has no such simulated device.
+    Absent,
+    /// Fitted and out of service: no dynamics (a tank: empty, no free surface).
+    Off,
+    /// Fitted and working (a tank: filled to `tank_level_m`).
+    On,
+}
+
+impl DeviceSetting {
+    /// The snake-case name (`absent`, `off`, `on`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DeviceSetting::Absent => "absent",
+            DeviceSetting::Off => "off",
+            DeviceSetting::On => "on",
+        }
+    }
+}
+
+/// One state of the anti-rolling devices (NR 667 Sec 1 [1.2.1] PaRoll2, Sec 1 [3.2.6]): one
+/// set of polar plots each, the slowest axis of the cell index.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DeviceStateAxis {
+    /// The state's name (unique in the file), e.g. `tank 4.0 m`.
+    pub name: String,
+    /// The simulated tank (`[anti_rolling.u_tube]` or `[anti_rolling.flume]`).
+    pub tank: DeviceSetting,
+    /// The tank's filling level with `tank = on`, m: `fluid_level_m` of a U-tube (above the
+    /// duct bottom) or `fluid_depth_m` of a flume tank; `None` otherwise.
+    pub tank_level_m: Option<f64>,
+    /// The active fins (`[anti_rolling.fins]`).
+    pub fins: DeviceSetting,
+    /// Per condition, the quasi-static free-surface GM loss of the tank in this state, m (0
+    /// with the tank off or absent). The conditions' GM (the GM axis) does not include it:
+    /// the simulation carries the tank's fluid (see [`crate::devices`]).
+    pub tank_gm_loss_m: Vec<f64>,
+}
+
+impl DeviceStateAxis {
+    /// The one state of a ship without simulated devices (named as the default state,
+    /// [`crate::devices::DECLARED_STATE_NAME`]), for `n_conditions` conditions.
+    pub fn no_devices(n_conditions: usize) -> DeviceStateAxis {
+        DeviceStateAxis {
+            name: crate::devices::DECLARED_STATE_NAME.to_string(),
+            tank: DeviceSetting::Absent,
+            tank_level_m: None,
+            fins: DeviceSetting::Absent,
+            tank_gm_loss_m: vec![0.0; n_conditions],
+        }
+    }
+}
+
+/// The six axes of the grid: the device states, then five numeric axes, each strictly
+/// increasing and finite.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axes {
+    /// The device states (at least one; Sec 1 [1.2.1]), the slowest axis.
+    pub device_states: Vec<DeviceStateAxis>,
     /// Loading conditions, GM increasing.
     pub conditions: Vec<ConditionAxis>,
     /// Zero up-crossing periods Tz, s (Sec 1 [3.2.1]).
@@ -243,9 +306,11 @@ pub struct DbHeader {
     pub failures: Vec<Failure>,
 }
 
-/// The sizes of the five axes and the cell index they give.
+/// The sizes of the six axes and the cell index they give.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Dims {
+    /// Number of device states NS.
+    pub n_states: usize,
     /// Number of loading conditions NG.
     pub n_conditions: usize,
     /// Number of Tz values NT.
@@ -262,6 +327,7 @@ impl Dims {
     /// The dims of `axes`.
     pub fn of(axes: &Axes) -> Dims {
         Dims {
+            n_states: axes.device_states.len(),
             n_conditions: axes.conditions.len(),
             n_tz: axes.tz_s.len(),
             n_hs: axes.hs_m.len(),
@@ -270,14 +336,16 @@ impl Dims {
         }
     }
 
-    /// The cell index `((((g·NT + t)·NHs + h)·NV + v)·NB + b)`.
+    /// The cell index `(((((s·NG + g)·NT + t)·NHs + h)·NV + v)·NB + b)`.
     #[inline]
-    pub fn index(&self, g: usize, t: usize, h: usize, v: usize, b: usize) -> usize {
-        (((g * self.n_tz + t) * self.n_hs + h) * self.n_speeds + v) * self.n_headings + b
+    pub fn index(&self, s: usize, g: usize, t: usize, h: usize, v: usize, b: usize) -> usize {
+        ((((s * self.n_conditions + g) * self.n_tz + t) * self.n_hs + h) * self.n_speeds + v)
+            * self.n_headings
+            + b
     }
 
-    /// The (g, t, h, v, b) of cell `i` (inverse of [`Dims::index`]).
-    pub fn coords(&self, i: usize) -> (usize, usize, usize, usize, usize) {
+    /// The (s, g, t, h, v, b) of cell `i` (inverse of [`Dims::index`]).
+    pub fn coords(&self, i: usize) -> (usize, usize, usize, usize, usize, usize) {
         let b = i % self.n_headings;
         let r = i / self.n_headings;
         let v = r % self.n_speeds;
@@ -285,7 +353,9 @@ impl Dims {
         let h = r % self.n_hs;
         let r = r / self.n_hs;
         let t = r % self.n_tz;
-        (r / self.n_tz, t, h, v, b)
+        let r = r / self.n_tz;
+        let g = r % self.n_conditions;
+        (r / self.n_conditions, g, t, h, v, b)
     }
 
     /// Cells in one polar plot, NV·NB.
@@ -293,9 +363,15 @@ impl Dims {
         self.n_speeds * self.n_headings
     }
 
-    /// Number of (GM, Tz, Hs) polar plots.
+    /// Number of (device state, GM, Tz, Hs) polar plots.
     pub fn n_plots(&self) -> usize {
-        self.n_conditions * self.n_tz * self.n_hs
+        self.n_states * self.n_conditions * self.n_tz * self.n_hs
+    }
+
+    /// The index of polar plot (s, g, t, h), `((s·NG + g)·NT + t)·NHs + h`.
+    #[inline]
+    pub fn plot_index(&self, s: usize, g: usize, t: usize, h: usize) -> usize {
+        ((s * self.n_conditions + g) * self.n_tz + t) * self.n_hs + h
     }
 
     /// Total number of cells.
@@ -346,7 +422,11 @@ pub enum DbError {
         expected: String,
     },
     /// A format version this program does not read.
-    #[error("{}: format version {found}, this paroll reads {supported}", path.display())]
+    #[error(
+        "{}: format version {found}, this paroll reads {supported}: {}",
+        path.display(),
+        version_hint(*found, *supported)
+    )]
     Version {
         /// The file.
         path: PathBuf,
@@ -444,6 +524,15 @@ pub enum DbError {
     },
 }
 
+/// What to do with a file of format version `found` when this program reads `supported`.
+fn version_hint(found: u32, supported: u32) -> &'static str {
+    if found < supported {
+        "an older file (version 1 has no device-state axis): rebuild it with paroll build-db"
+    } else {
+        "made by a newer paroll: read it with that version"
+    }
+}
+
 impl DbError {
     /// `Io` error for `path`.
     pub(crate) fn io(path: &std::path::Path, action: &'static str, source: std::io::Error) -> Self {
@@ -517,10 +606,12 @@ pub(crate) fn validate_header(h: &DbHeader) -> Result<Dims, String> {
     check_axis("hs_m (m)", &a.hs_m, f64::MIN_POSITIVE, f64::MAX)?;
     check_axis("headings_deg (deg)", &a.headings_deg, 0.0, 180.0)?;
     check_axis("speeds_kn (kn)", &a.speeds_kn, 0.0, f64::MAX)?;
+    check_device_states(&a.device_states, a.conditions.len())?;
     let dims = Dims::of(a);
     let n_cells = dims
-        .n_conditions
-        .checked_mul(dims.n_tz)
+        .n_states
+        .checked_mul(dims.n_conditions)
+        .and_then(|x| x.checked_mul(dims.n_tz))
         .and_then(|x| x.checked_mul(dims.n_hs))
         .and_then(|x| x.checked_mul(dims.n_speeds))
         .and_then(|x| x.checked_mul(dims.n_headings))
@@ -594,6 +685,56 @@ pub(crate) fn validate_header(h: &DbHeader) -> Result<Dims, String> {
         }
     }
     Ok(dims)
+}
+
+/// Largest number of device states of a file (far above a real tank's filling levels).
+pub const MAX_DEVICE_STATES: usize = 64;
+
+/// The rules of the device-state axis: 1 to [`MAX_DEVICE_STATES`] states with distinct,
+/// non-empty names, a level exactly with the tank on, one finite GM loss ≥ 0 per condition.
+fn check_device_states(states: &[DeviceStateAxis], n_conditions: usize) -> Result<(), String> {
+    if states.is_empty() || states.len() > MAX_DEVICE_STATES {
+        return Err(format!(
+            "axis device_states has {} states (1 to {MAX_DEVICE_STATES})",
+            states.len()
+        ));
+    }
+    for (k, s) in states.iter().enumerate() {
+        if s.name.trim().is_empty() {
+            return Err(format!("device_states[{k}]: the name is empty"));
+        }
+        if states[..k].iter().any(|o| o.name == s.name) {
+            return Err(format!("device_states: name \"{}\" twice", s.name));
+        }
+        match (s.tank, s.tank_level_m) {
+            (DeviceSetting::On, Some(l)) if l.is_finite() && l > 0.0 => {}
+            (DeviceSetting::On, l) => {
+                return Err(format!(
+                    "device_states \"{}\": tank on needs a finite tank_level_m > 0, got {l:?}",
+                    s.name
+                ));
+            }
+            (_, Some(l)) => {
+                return Err(format!(
+                    "device_states \"{}\": tank_level_m {l} given with the tank {}",
+                    s.name,
+                    s.tank.name()
+                ));
+            }
+            (_, None) => {}
+        }
+        if s.tank_gm_loss_m.len() != n_conditions
+            || s.tank_gm_loss_m
+                .iter()
+                .any(|x| !(x.is_finite() && *x >= 0.0))
+        {
+            return Err(format!(
+                "device_states \"{}\": tank_gm_loss_m needs one finite value ≥ 0 m per condition ({n_conditions}), got {:?}",
+                s.name, s.tank_gm_loss_m
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Checks the shape of an RFC 3339 UTC time `YYYY-MM-DDTHH:MM:SS[.fff]Z` (so that such times

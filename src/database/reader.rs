@@ -25,9 +25,10 @@ pub struct Database {
     sections: [Range<usize>; SECTION_COUNT],
     /// The GM of each condition, m (the GM axis as one slice, for the lookups).
     pub(crate) gm_m: Vec<f64>,
-    /// Per (g, t, h) plot: true if inside the contour (not `OutsideContour`).
+    /// Per (s, g, t, h) plot ([`Dims::plot_index`]): true if inside the contour (not
+    /// `OutsideContour`).
     pub(crate) inside: Vec<bool>,
-    /// Per (g, t, h) plot: the nearest plot inside the contour at the same (g, t)
+    /// Per (s, g, t, h) plot: the nearest plot inside the contour at the same (s, g, t)
     /// (`u32::MAX` if none), ties to the smaller Hs.
     pub(crate) nearest_inside: Vec<u32>,
 }
@@ -74,7 +75,7 @@ impl Database {
             .collect();
         let mut nearest_inside = vec![u32::MAX; dims.n_plots()];
         let hs = &layout.header.axes.hs_m;
-        for gt in 0..dims.n_conditions * dims.n_tz {
+        for gt in 0..dims.n_states * dims.n_conditions * dims.n_tz {
             for h in 0..dims.n_hs {
                 let mut best: Option<(f64, usize)> = None;
                 for k in 0..dims.n_hs {
@@ -203,17 +204,28 @@ impl Database {
         }
     }
 
-    /// The polar plot of condition `g`, Tz `t`, Hs `h` (Sec 1 [4.2.2]): slices into the map, no
-    /// copy. Panics if an index is outside its axis.
-    pub fn plot(&self, g: usize, t: usize, h: usize) -> PlotView<'_> {
+    /// The index of the device state named `name`, if the file has it.
+    pub fn device_state_index(&self, name: &str) -> Option<usize> {
+        self.header
+            .axes
+            .device_states
+            .iter()
+            .position(|s| s.name == name)
+    }
+
+    /// The polar plot of device state `s`, condition `g`, Tz `t`, Hs `h` (Sec 1 [4.2.2]):
+    /// slices into the map, no copy. Panics if an index is outside its axis.
+    pub fn plot(&self, s: usize, g: usize, t: usize, h: usize) -> PlotView<'_> {
         let d = self.dims;
         assert!(
-            g < d.n_conditions && t < d.n_tz && h < d.n_hs,
-            "plot ({g}, {t}, {h}) outside the grid {d:?}"
+            s < d.n_states && g < d.n_conditions && t < d.n_tz && h < d.n_hs,
+            "plot ({s}, {g}, {t}, {h}) outside the grid {d:?}"
         );
-        let r = d.index(g, t, h, 0, 0)..d.index(g, t, h, 0, 0) + d.plot_len();
+        let start = d.index(s, g, t, h, 0, 0);
+        let r = start..start + d.plot_len();
         let a = &self.header.axes;
         PlotView {
+            device_state: s,
             condition: g,
             tz_index: t,
             hs_index: h,
@@ -254,6 +266,8 @@ impl Database {
 /// One (GM, Tz, Hs) polar plot: NV·NB cells, speed-major (`k = v·NB + b`), borrowed from the map.
 #[derive(Debug, Clone, Copy)]
 pub struct PlotView<'a> {
+    /// Device state index s.
+    pub device_state: usize,
     /// Condition index g.
     pub condition: usize,
     /// Tz index t.
@@ -328,7 +342,8 @@ impl std::fmt::Display for Summary {
         writeln!(f, "{}: {} bytes", self.path.display(), self.file_len)?;
         writeln!(
             f,
-            "grid: {} conditions × {} Tz × {} Hs × {} speeds × {} headings = {} cells",
+            "grid: {} device states × {} conditions × {} Tz × {} Hs × {} speeds × {} headings = {} cells",
+            d.n_states,
             d.n_conditions,
             d.n_tz,
             d.n_hs,
@@ -361,7 +376,7 @@ impl std::fmt::Display for Summary {
     }
 }
 
-/// Writes one CSV row per cell: `condition, gm_m, tz_s, hs_m, heading_deg, speed_kn,
+/// Writes one CSV row per cell: `device_state, condition, gm_m, tz_s, hs_m, heading_deg, speed_kn,
 /// theta_sh_deg, ci_lower_deg, ci_upper_deg, gumbel_deg, status, runs, capsized`, then one
 /// `verdict_NOTATION` column per notation (`allowed`, `forbidden`, `no_verdict`; Sec 1 [4.1.1]).
 /// Missing angles (NaN) are empty fields. Rows in cell-index order.
@@ -369,7 +384,7 @@ pub fn export_csv(db: &Database, w: &mut impl std::io::Write) -> Result<(), DbEr
     let io = |e: std::io::Error| DbError::io(db.path(), "write the CSV of", e);
     let h = db.header();
     let mut head = String::from(
-        "condition,gm_m,tz_s,hs_m,heading_deg,speed_kn,theta_sh_deg,ci_lower_deg,ci_upper_deg,gumbel_deg,status,runs,capsized",
+        "device_state,condition,gm_m,tz_s,hs_m,heading_deg,speed_kn,theta_sh_deg,ci_lower_deg,ci_upper_deg,gumbel_deg,status,runs,capsized",
     );
     for c in &h.criteria {
         head.push_str(",verdict_");
@@ -386,10 +401,11 @@ pub fn export_csv(db: &Database, w: &mut impl std::io::Write) -> Result<(), DbEr
         }
     };
     for i in 0..d.n_cells() {
-        let (g, t, hh, v, b) = d.coords(i);
+        let (s, g, t, hh, v, b) = d.coords(i);
         let c = db.cell(i);
         let mut row = format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            csv_field(&a.device_states[s].name),
             csv_field(&a.conditions[g].name),
             a.conditions[g].gm_m,
             a.tz_s[t],

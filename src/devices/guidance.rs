@@ -96,26 +96,8 @@ pub struct FillingAdvice {
 
 /// The levels a tank can be filled to: `n` levels evenly inside the open range of its key.
 fn levels(tank: &TankModel, n: usize) -> (f64, f64, usize) {
-    let (lo, hi) = match tank {
-        TankModel::UTube(u) => (u.config.duct_height_m, u.config.reservoir_height_m),
-        TankModel::Flume(f) => (
-            0.0,
-            f.config
-                .height_m
-                .min(crate::ship::validate::FLUME_MAX_DEPTH_RATIO * f.config.breadth_m),
-        ),
-    };
+    let (lo, hi) = tank.level_range_m();
     (lo, hi, n.max(2))
-}
-
-/// `tank` filled to `level_m`.
-fn at_level(tank: &TankModel, level_m: f64) -> TankModel {
-    let mut t = tank.clone();
-    match &mut t {
-        TankModel::UTube(u) => u.config.fluid_level_m = level_m,
-        TankModel::Flume(f) => f.config.fluid_depth_m = level_m,
-    }
-    t
 }
 
 /// For the condition of `model` (G at `kg_m` above the base line) and each roll period of
@@ -138,7 +120,7 @@ pub fn filling_guidance(
             let mut best: Option<FillingAdvice> = None;
             for i in 0..n {
                 let level = lo + (hi - lo) * (i as f64 + 0.5) / n as f64;
-                let c = at_level(tank, level).coefficients(kg_m);
+                let c = tank.at_level(level).coefficients(kg_m);
                 let ratio = ship.amplitude(Some(&c), omega) / bare;
                 if best.is_none_or(|b| ratio < b.amplitude_ratio) {
                     best = Some(FillingAdvice {
@@ -157,4 +139,63 @@ pub fn filling_guidance(
             })
         })
         .collect()
+}
+
+/// The advice of one loading condition at one wave encounter period (Sec 1 [3.2.6]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct GuidanceRow {
+    /// The loading condition's name.
+    pub condition: String,
+    /// Its GM, m (without the tank's free surface: the tank model carries it).
+    pub gm_m: f64,
+    /// Wave encounter period Te, s.
+    pub encounter_period_s: f64,
+    /// Against parametric roll: the roll at twice the encounter period (Sec 1 [3.2]).
+    pub parametric: FillingAdvice,
+    /// Against synchronous roll: the roll at the encounter period.
+    pub synchronous: FillingAdvice,
+}
+
+/// The tank's operating guidance (Sec 1 [3.2.6]): for each condition of `conditions` (with
+/// its zero-speed motion model of `ship`) and each wave encounter period of
+/// `encounter_periods_s` (s), the filling level among `n_levels` evenly inside the tank's
+/// valid range that gives the smallest roll against parametric roll (roll period 2·Te) and
+/// against synchronous roll (Te), from [`filling_guidance`].
+pub fn operating_guidance(
+    ship: &crate::ship::Ship,
+    conditions: &[crate::ship::Condition],
+    encounter_periods_s: &[f64],
+    n_levels: usize,
+    options: &crate::timedomain::model::ModelOptions,
+) -> Result<Vec<GuidanceRow>, crate::timedomain::TimeDomainError> {
+    let tank = super::DeviceModels::ship_tank(ship).ok_or_else(|| {
+        crate::timedomain::TimeDomainError::Input(
+            "the ship file has no simulated tank ([anti_rolling.u_tube] or [anti_rolling.flume]): \
+             no filling level to advise"
+                .into(),
+        )
+    })?;
+    let mut rows = Vec::new();
+    for c in conditions {
+        let model = MotionModel::build(ship, c, 0.0, options)?;
+        let double: Vec<f64> = encounter_periods_s.iter().map(|t| 2.0 * t).collect();
+        let par = filling_guidance(&model, c.kg_corrected_m, &tank, &double, n_levels);
+        let syn = filling_guidance(
+            &model,
+            c.kg_corrected_m,
+            &tank,
+            encounter_periods_s,
+            n_levels,
+        );
+        for ((&te, p), s) in encounter_periods_s.iter().zip(par).zip(syn) {
+            rows.push(GuidanceRow {
+                condition: c.name.clone(),
+                gm_m: c.gm_m,
+                encounter_period_s: te,
+                parametric: p,
+                synchronous: s,
+            });
+        }
+    }
+    Ok(rows)
 }

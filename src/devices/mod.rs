@@ -87,6 +87,7 @@
 
 pub mod guidance;
 
+pub use crate::database::DeviceSetting;
 use crate::ship::{
     AntiRollingDevice, Condition, FinsConfig, FlumeTankConfig, Ship, UTubeTankConfig,
 };
@@ -283,6 +284,38 @@ impl TankModel {
             TankModel::Flume(t) => t.fluid_mass_kg(),
         }
     }
+    /// The filling level: `fluid_level_m` of a U-tube (above the duct bottom) or
+    /// `fluid_depth_m` of a flume tank, m.
+    pub fn level_m(&self) -> f64 {
+        match self {
+            TankModel::UTube(t) => t.config.fluid_level_m,
+            TankModel::Flume(t) => t.config.fluid_depth_m,
+        }
+    }
+    /// The open range of filling levels the model holds for, m: a U-tube above the duct and
+    /// below the reservoirs' top; a flume tank above the bottom and below its height and
+    /// [`crate::ship::validate::FLUME_MAX_DEPTH_RATIO`]·breadth (shallow water), as the ship
+    /// file's checks ([`crate::ship::validate`]).
+    pub fn level_range_m(&self) -> (f64, f64) {
+        match self {
+            TankModel::UTube(u) => (u.config.duct_height_m, u.config.reservoir_height_m),
+            TankModel::Flume(f) => (
+                0.0,
+                f.config
+                    .height_m
+                    .min(crate::ship::validate::FLUME_MAX_DEPTH_RATIO * f.config.breadth_m),
+            ),
+        }
+    }
+    /// This tank filled to `level_m` (m; see [`TankModel::level_m`]).
+    pub fn at_level(&self, level_m: f64) -> TankModel {
+        let mut t = self.clone();
+        match &mut t {
+            TankModel::UTube(u) => u.config.fluid_level_m = level_m,
+            TankModel::Flume(f) => f.config.fluid_depth_m = level_m,
+        }
+        t
+    }
     /// The tank model of a ship-file device, if it has one.
     pub fn of_device(d: &AntiRollingDevice) -> Option<TankModel> {
         match (&d.u_tube, &d.flume) {
@@ -376,6 +409,37 @@ impl DeviceModels {
         m
     }
 
+    /// The simulated devices of `ship` in the condition `cond` in the device state `state`:
+    /// a tank `off` is removed (no fluid dynamics, no free surface), a tank `on` is filled to
+    /// the state's level (the condition's mass and G kept: the booklet's), fins `off` are
+    /// removed.
+    pub fn in_state(ship: &Ship, cond: &Condition, state: &DeviceState) -> DeviceModels {
+        let mut m = DeviceModels::new(ship, cond);
+        match (state.tank, state.tank_level_m) {
+            (DeviceSetting::Off | DeviceSetting::Absent, _) => m.tank = None,
+            (DeviceSetting::On, Some(level)) => {
+                if let Some((i, t, _)) = m.tank.take() {
+                    let t = t.at_level(level);
+                    let c = t.coefficients(cond.kg_corrected_m);
+                    m.tank = Some((i, t, c));
+                }
+            }
+            (DeviceSetting::On, None) => {}
+        }
+        if state.fins != DeviceSetting::On {
+            m.fins = None;
+        }
+        m
+    }
+
+    /// The quasi-static free-surface GM loss of the simulated tank for the condition's
+    /// displacement `mass_kg`, m (0 without a tank).
+    pub fn tank_gm_loss_m(&self, mass_kg: f64) -> f64 {
+        self.tank
+            .as_ref()
+            .map_or(0.0, |(_, _, c)| c.gm_loss_m(mass_kg))
+    }
+
     /// The load of these devices at speed `speed_ms` (m/s) in water of density `rho_kg_m3`.
     pub fn load(&self, rho_kg_m3: f64, speed_ms: f64) -> Devices {
         Devices {
@@ -386,6 +450,81 @@ impl DeviceModels {
                 speed_ms,
             }),
         }
+    }
+}
+
+/// A state of the simulated anti-rolling devices (NR 667 Sec 1 [1.2.1] PaRoll2; Sec 1 [3.2.6]
+/// the tank's filling level), one set of polar plots of the roll database each
+/// ([`crate::database::DeviceStateAxis`]). A device the ship file does not simulate is
+/// [`DeviceSetting::Absent`] in every state.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct DeviceState {
+    /// The name (unique among the states of a database).
+    pub name: String,
+    /// The tank: absent, off (no fluid dynamics, no free surface) or on.
+    pub tank: DeviceSetting,
+    /// With the tank on, its filling level, m (`fluid_level_m` of a U-tube, `fluid_depth_m`
+    /// of a flume tank).
+    pub tank_level_m: Option<f64>,
+    /// The fins: absent, off or on.
+    pub fins: DeviceSetting,
+}
+
+/// The name of the default device state: the devices as the ship file declares them.
+pub const DECLARED_STATE_NAME: &str = "as declared";
+
+impl DeviceState {
+    /// The devices as the ship file declares them: its tank at its `fluid_level_m` /
+    /// `fluid_depth_m`, its fins on (the state of a database built without a list of states).
+    pub fn declared(ship: &Ship) -> DeviceState {
+        let m = DeviceModels::new_devices_only(ship);
+        DeviceState {
+            name: DECLARED_STATE_NAME.to_string(),
+            tank: if m.0.is_some() {
+                DeviceSetting::On
+            } else {
+                DeviceSetting::Absent
+            },
+            tank_level_m: m.0.map(|t| t.level_m()),
+            fins: if m.1 {
+                DeviceSetting::On
+            } else {
+                DeviceSetting::Absent
+            },
+        }
+    }
+
+    /// One line: `tank on 4.00 m, fins absent`.
+    pub fn describe(&self) -> String {
+        let tank = match (self.tank, self.tank_level_m) {
+            (DeviceSetting::On, Some(l)) => format!("tank on {l:.2} m"),
+            (t, _) => format!("tank {}", t.name()),
+        };
+        format!("{tank}, fins {}", self.fins.name())
+    }
+}
+
+impl DeviceModels {
+    /// The ship file's tank model and whether it has fins (no condition needed).
+    fn new_devices_only(ship: &Ship) -> (Option<TankModel>, bool) {
+        let tank = ship
+            .file
+            .anti_rolling
+            .iter()
+            .filter_map(TankModel::of_device)
+            .next_back();
+        let fins = ship.file.anti_rolling.iter().any(|d| d.fins.is_some());
+        (tank, fins)
+    }
+
+    /// The ship file's simulated tank model, if any (the last, as [`DeviceModels::new`]).
+    pub fn ship_tank(ship: &Ship) -> Option<TankModel> {
+        Self::new_devices_only(ship).0
+    }
+
+    /// Whether the ship file has simulated fins.
+    pub fn ship_has_fins(ship: &Ship) -> bool {
+        Self::new_devices_only(ship).1
     }
 }
 

@@ -62,6 +62,10 @@ pub struct Situation {
 pub struct GuidanceOptions {
     /// Index of the notation among the database's criteria (0: the first).
     pub notation: usize,
+    /// Index of the anti-rolling device state among the database's `axes.device_states`
+    /// (0: the first; set by the daemon from its device input, not by a file).
+    #[serde(skip)]
+    pub device_state: usize,
     /// The worst of the bracketing cells instead of the nearest (see
     /// [`crate::database::lookup`]).
     pub conservative: bool,
@@ -79,6 +83,7 @@ impl Default for GuidanceOptions {
     fn default() -> Self {
         GuidanceOptions {
             notation: 0,
+            device_state: 0,
             conservative: false,
             speed_resolution_kn: 0.1,
             course_resolution_deg: 1.0,
@@ -145,6 +150,9 @@ impl VerdictWord {
 /// The polar plot a guidance is read from (Sec 1 [4.3.3]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PlotRef {
+    /// The anti-rolling device state of the plot (Sec 1 [1.2.1]; `axes.device_states`).
+    #[serde(default)]
+    pub device_state: String,
     /// The loading condition's name in the ship file.
     pub condition: String,
     /// Its GM, m.
@@ -282,7 +290,7 @@ pub struct Guidance {
 
 /// The names of the set bits of `flags`, for messages.
 pub fn flag_names(flags: LookupFlags) -> Vec<String> {
-    const NAMES: [(u16, &str); 12] = [
+    const NAMES: [(u16, &str); 13] = [
         (LookupFlags::NON_FINITE_QUERY, "non_finite_query"),
         (LookupFlags::OUT_OF_RANGE_QUERY, "out_of_range_query"),
         (LookupFlags::NOTATION_OUT_OF_RANGE, "notation_out_of_range"),
@@ -301,6 +309,10 @@ pub fn flag_names(flags: LookupFlags) -> Vec<String> {
         (LookupFlags::HEADING_OUTSIDE_GRID, "heading_outside_grid"),
         (LookupFlags::SPEED_ABOVE_TOP, "speed_above_top"),
         (LookupFlags::TIE, "tie"),
+        (
+            LookupFlags::DEVICE_STATE_OUT_OF_RANGE,
+            "device_state_out_of_range",
+        ),
     ];
     NAMES
         .iter()
@@ -363,6 +375,7 @@ pub fn lookup_at(
         rel.beta_deg
     };
     let q = Query {
+        device_state: o.device_state,
         gm_m: s.gm_m,
         tz_s: s.sea.tz_s,
         hs_m: s.sea.hs_m,
@@ -392,10 +405,18 @@ pub fn evaluate(
             header.criteria.len()
         ))
     })?;
+    if o.device_state >= header.axes.device_states.len() {
+        return Err(GuidanceError::Options(format!(
+            "device state index {} but the database has {} device state(s)",
+            o.device_state,
+            header.axes.device_states.len()
+        )));
+    }
     let (relative, here) = lookup_at(db, s, s.course_true_deg, s.speed_kn, o);
     let axes = &header.axes;
     let p = here.plot;
     let plot = PlotRef {
+        device_state: axes.device_states[p.device_state].name.clone(),
         condition: axes.conditions[p.condition.index].name.clone(),
         gm_m: p.condition.value,
         tz_s: p.tz.value,
@@ -516,7 +537,7 @@ pub fn evaluate(
 /// Every cell of the plot `here` was read from, with its verdict against `limit_deg`.
 fn polar_grid(db: &Database, here: &Lookup, limit_deg: f64) -> PolarGrid {
     let p = here.plot;
-    let view = db.plot(p.condition.index, p.tz.index, p.hs.index);
+    let view = db.plot(p.device_state, p.condition.index, p.tz.index, p.hs.index);
     let mut verdicts = String::with_capacity(view.status.len());
     let mut theta_sh = Vec::with_capacity(view.status.len());
     for (k, &st) in view.status.iter().enumerate() {

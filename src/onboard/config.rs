@@ -82,6 +82,7 @@ impl GuidanceConfig {
         let d = GuidanceOptions::default();
         GuidanceOptions {
             notation: 0,
+            device_state: 0,
             conservative: self.conservative,
             speed_resolution_kn: self.speed_resolution_kn.unwrap_or(d.speed_resolution_kn),
             course_resolution_deg: self

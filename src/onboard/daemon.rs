@@ -140,6 +140,22 @@ fn open_db(cfg: &DaemonConfig) -> Result<LoadedDb, String> {
             path.display()
         ));
     }
+    // Sec 1 [1.2.1] PaRoll2: a database with several device states holds one set of polar
+    // plots per state; this daemon has no device-state input, so it could not know which set
+    // applies. Refused (the guidance says why) rather than answered from an arbitrary set.
+    let states = &h.axes.device_states;
+    if states.len() > 1 {
+        return Err(format!(
+            "{} has {} device states ({}): this daemon reads databases of one device state;              build one with paroll build-db --device-state NAME for the state the ship sails in",
+            path.display(),
+            states.len(),
+            states
+                .iter()
+                .map(|s| format!("\"{}\"", s.name))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
     let notation = match &cfg.guidance.notation {
         None => 0,
         Some(n) => h

@@ -4,8 +4,8 @@
 #![allow(dead_code)]
 
 use paroll::database::{
-    Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, FORMAT_VERSION,
-    NotationCriterion, ShipIdentity, sha256_hex,
+    Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, DeviceStateAxis,
+    FORMAT_VERSION, NotationCriterion, ShipIdentity, sha256_hex,
 };
 use sha2::{Digest, Sha256};
 
@@ -30,6 +30,7 @@ pub fn header(
             file_sha256: sha256_hex(ship_bytes),
         },
         axes: Axes {
+            device_states: vec![DeviceStateAxis::no_devices(n)],
             conditions: gm_m
                 .iter()
                 .enumerate()

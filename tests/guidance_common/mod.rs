@@ -10,8 +10,8 @@
 #![allow(dead_code)]
 
 use paroll::database::{
-    Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, FORMAT_VERSION,
-    NotationCriterion, ShipIdentity, sha256_hex,
+    Axes, CellStatus, CellValue, ConditionAxis, DatabaseBuilder, DbHeader, DeviceStateAxis,
+    FORMAT_VERSION, NotationCriterion, ShipIdentity, sha256_hex,
 };
 use std::path::Path;
 
@@ -37,6 +37,7 @@ pub fn write_test_db(path: &Path) {
             file_sha256: sha256_hex(SHIP_BYTES),
         },
         axes: Axes {
+            device_states: vec![DeviceStateAxis::no_devices(1)],
             conditions: vec![ConditionAxis {
                 name: "Test condition".into(),
                 gm_m: 2.0,
@@ -69,7 +70,7 @@ pub fn write_test_db(path: &Path) {
                         5.0
                     };
                     b.set(
-                        d.index(0, t, h, v, k),
+                        d.index(0, 0, t, h, v, k),
                         CellValue {
                             theta_sh_deg: th,
                             ci_lower_deg: th * 0.9,
