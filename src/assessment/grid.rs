@@ -875,14 +875,19 @@ mod tests {
             .fold(0.0, f64::max);
         assert!(hi - lo <= largest + 1e-9, "{costs:?}");
         // Block ids and cell indices round-trip.
-        let b = g.block(12345);
-        assert_eq!(b.id, 12345);
         let nb = g.options.headings_deg.len();
         let nv = g.options.speeds_kn.len();
-        assert_eq!(
-            ((b.condition * g.tz_s.len() + b.tz) * nv + b.speed) * nb + b.heading,
-            12345
-        );
+        let ng = g.conditions.len();
+        for id in [0, 4321, g.n_blocks() as u64 - 1] {
+            let b = g.block(id);
+            assert_eq!(b.id, id);
+            assert!(b.state < g.device_states.len() && b.condition < ng);
+            assert_eq!(
+                ((((b.state * ng + b.condition) * g.tz_s.len() + b.tz) * nv + b.speed) * nb
+                    + b.heading) as u64,
+                id
+            );
+        }
     }
 
     #[test]
