@@ -11,7 +11,8 @@
 //!
 //! | variable | default | meaning |
 //! |---|---|---|
-//! | `PAROLL_REF_CASES` | all | comma-separated case numbers (1–5) |
+//! | `PAROLL_REF_CASES` | 1–5 | comma-separated case numbers (1–6; case 6, head seas at the
+//! service speed in short waves, has the highest encounter frequencies: for the step only) |
 //! | `PAROLL_REF_METHODS` | `sections,panels` | which restorings |
 //! | `PAROLL_REF_REALIZATIONS` | 20 | realizations per case |
 //! | `PAROLL_REF_DURATION_S` | 3600 | record length after the ramp, s |
@@ -41,7 +42,7 @@ struct Case {
     hs_m: f64,
 }
 
-const CASES: [Case; 5] = [
+const CASES: [Case; 6] = [
     Case {
         name: "head seas, 0 kn (parametric)",
         heading_deg: 180.0,
@@ -77,6 +78,13 @@ const CASES: [Case; 5] = [
         tz_s: 10.0,
         hs_m: 6.0,
     },
+    Case {
+        name: "head seas, 25 kn, short waves (step)",
+        heading_deg: 180.0,
+        speed_kn: 25.0,
+        tz_s: 6.5,
+        hs_m: 4.0,
+    },
 ];
 
 fn env_or<T: std::str::FromStr>(name: &str, default: T) -> T {
@@ -97,11 +105,11 @@ fn main() {
             .map(|s| {
                 s.trim()
                     .parse::<usize>()
-                    .expect("PAROLL_REF_CASES: numbers 1–5")
+                    .expect("PAROLL_REF_CASES: numbers 1–6")
             })
             .filter(|&c| (1..=CASES.len()).contains(&c))
             .collect(),
-        Err(_) => (1..=CASES.len()).collect(),
+        Err(_) => (1..=5).collect(),
     };
     let methods: Vec<RestoringMethod> = std::env::var("PAROLL_REF_METHODS")
         .unwrap_or_else(|_| "sections,panels".into())

@@ -53,8 +53,8 @@ fn simulate_writes_json_csv_and_figure() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("t_s,heave_m,roll_deg,pitch_deg"));
-    // 120 s at 0.25 s: 480 samples.
-    assert_eq!(lines.count(), 480);
+    // 120 s at the default step of 0.5 s: 240 samples.
+    assert_eq!(lines.count(), 240);
     assert!(dir.path().join("simulation.png").exists());
     assert!(dir.path().join("simulation.svg").exists());
 }

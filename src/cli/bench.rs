@@ -45,7 +45,7 @@ pub struct BenchArgs {
     #[arg(long = "duration-s", default_value_t = 3600.0)]
     pub duration_s: f64,
     /// Time step, s.
-    #[arg(long = "dt-s", default_value_t = 0.25)]
+    #[arg(long = "dt-s", default_value_t = paroll::timedomain::simulate::DEFAULT_DT_S)]
     pub dt_s: f64,
     /// Sections of the restoring model.
     #[arg(long, default_value_t = 40)]

@@ -49,7 +49,7 @@ pub struct PolarArgs {
     #[arg(long, default_value_t = 667)]
     pub seed: u64,
     /// Time step, s.
-    #[arg(long = "dt-s", default_value_t = 0.25)]
+    #[arg(long = "dt-s", default_value_t = paroll::timedomain::simulate::DEFAULT_DT_S)]
     pub dt_s: f64,
     /// The restoring model.
     #[command(flatten)]

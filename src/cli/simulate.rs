@@ -69,7 +69,7 @@ pub struct SimulateArgs {
     #[arg(long = "duration-s", default_value_t = 3600.0)]
     pub duration_s: f64,
     /// Time step, s.
-    #[arg(long = "dt-s", default_value_t = 0.25)]
+    #[arg(long = "dt-s", default_value_t = paroll::timedomain::simulate::DEFAULT_DT_S)]
     pub dt_s: f64,
     /// Initial heel (seed of the roll), deg.
     #[arg(long = "initial-heel-deg", default_value_t = 0.5)]

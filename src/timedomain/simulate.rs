@@ -125,10 +125,17 @@ pub struct SimulationOptions {
     pub capsize_heel_rad: f64,
 }
 
+/// The default time step, s. RK4 at 0.5 s gives the medians of 20 one-hour maxima of the
+/// App 3 ship within 0.07 % of 0.25 s and 0.1 s in six cases from parametric roll at 0 kn to
+/// head seas at 25 kn in Tz 6.5 s (docs/timedomain.md, "Step and stations"), at half the cost
+/// of 0.25 s. A load whose dynamics are faster (a fin actuator below 0.2 s, given damping, fast
+/// radiation poles) makes the run refuse the step, naming the limit ([`Simulator::max_dt_s`]).
+pub const DEFAULT_DT_S: f64 = 0.5;
+
 impl Default for SimulationOptions {
     fn default() -> Self {
         SimulationOptions {
-            dt_s: 0.25,
+            dt_s: DEFAULT_DT_S,
             duration_s: 3600.0,
             ramp_s: 60.0,
             initial_heel_rad: 0.5f64.to_radians(),
@@ -364,7 +371,9 @@ impl<'a, L: Load> Simulator<'a, L> {
         }
         if dt > self.max_dt_s() {
             return Err(TimeDomainError::Input(format!(
-                "time step {dt} s above the stability limit {:.3} s of the radiation filters or the given damping",
+                "time step {dt} s above the stability limit {:.3} s of the explicit step (2.5/|λ|max of \
+                 the radiation filters, the given damping or the fin actuator): give a step of at \
+                 most that (`--dt-s`, `[simulation] dt_s`)",
                 self.max_dt_s()
             )));
         }
