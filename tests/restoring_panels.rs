@@ -212,3 +212,85 @@ fn sections_and_panels_see_the_same_sea() {
         rb.to_degrees()
     );
 }
+
+/// The GM of the App 3 ship in a regular **beam** wave at 2:1 with its roll (12.55 s, λ 246 m,
+/// crest or trough along the centreline), by sections and by panels at the calm-water pose:
+/// dM_x/dφ about G over ρg∇ from ±1° of heel. A diagnostic of the beam-sea difference of
+/// docs/timedomain.md ("Sections against panels"), printed, not asserted:
+/// `cargo test --release --test restoring_panels beam_wave_gm -- --ignored --nocapture`.
+#[test]
+#[ignore]
+fn beam_wave_gm_by_sections_and_panels() {
+    use paroll::timedomain::restoring::{SectionRestoring, StationWave};
+    use paroll::waves::kinematics::EncounterComponent;
+    let c = app3();
+    let rho = c.ship.rho();
+    let panels = PanelRestoring::new(&c.ship.hull, 4000, rho).expect("panels");
+    let sections = SectionRestoring::new(&c.ship.hull, 40, rho).expect("sections");
+    let g = c.condition.cog_m();
+    let omega = 2.0 * std::f64::consts::PI / 12.55;
+    let k = omega * omega / G;
+    for amplitude in [0.0, 2.0, 3.0] {
+        for (label, phase) in [("crest", 0.0), ("trough", std::f64::consts::PI)] {
+            let comp = EncounterComponent {
+                amplitude_m: amplitude,
+                omega,
+                omega_e: omega,
+                k,
+                kx: 0.0,
+                ky: k,
+                phase_rad: phase,
+            };
+            let field = EncounterField {
+                components: vec![comp],
+                ..head_sea(10.0, 90.0, 0.0, 0)
+            };
+            let sea = PanelSea::new(&field.components);
+            let mut gm = [0.0; 2];
+            for (i, heel) in [1f64.to_radians(), -1f64.to_radians()]
+                .into_iter()
+                .enumerate()
+            {
+                let pose = Pose {
+                    heel_rad: heel,
+                    ..c.condition.pose
+                };
+                let (sp, cp) = heel.sin_cos();
+                let (st, ct) = pose.trim_rad.sin_cos();
+                // Earth position of G: R_y(θ) R_x(φ) g + heave ẑ.
+                let (gy, gz) = (g[1] * cp - g[2] * sp, g[1] * sp + g[2] * cp);
+                let ge = nalgebra::Vector3::new(
+                    g[0] * ct + gz * st,
+                    gy,
+                    -g[0] * st + gz * ct + pose.heave_m,
+                );
+                let drafts = sections.station_drafts_m(&c.condition.pose);
+                let waves: Vec<StationWave> = (0..sections.n_stations())
+                    .map(|s| {
+                        StationWave::from_field(
+                            &field,
+                            1.0,
+                            sections.stations_x_m()[s],
+                            0.0,
+                            sections.stations_half_breadth_m()[s],
+                            drafts[s],
+                        )
+                    })
+                    .collect();
+                let mp = panels.load(&pose, &sea, 1.0, 0.0).moment_about(ge).x;
+                let ms = sections.load(&pose, &waves).moment_about(ge).x;
+                if i == 0 {
+                    gm = [ms, mp];
+                } else {
+                    let w = rho * G * c.condition.volume_m3;
+                    let d = 2.0 * 1f64.to_radians();
+                    println!(
+                        "a {amplitude} m {label}: GM sections {:.3} m, panels {:.3} m",
+                        -(gm[0] - ms) / d / w,
+                        -(gm[1] - mp) / d / w
+                    );
+                }
+            }
+        }
+    }
+}
