@@ -29,6 +29,8 @@ mod damping_ikeda;
 mod database;
 #[path = "database_build.rs"]
 mod database_build;
+#[path = "database_devices.rs"]
+mod database_devices;
 #[path = "devices_cli.rs"]
 mod devices_cli;
 #[path = "devices_fins.rs"]
