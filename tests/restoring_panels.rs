@@ -215,11 +215,11 @@ fn sections_and_panels_see_the_same_sea() {
 
 /// The GM of the App 3 ship in a regular **beam** wave at 2:1 with its roll (12.55 s, λ 246 m,
 /// crest or trough along the centreline), by sections and by panels at the calm-water pose:
-/// dM_x/dφ about G over ρg∇ from ±1° of heel. A diagnostic of the beam-sea difference of
-/// docs/timedomain.md ("Sections against panels"), printed, not asserted:
-/// `cargo test --release --test restoring_panels beam_wave_gm -- --ignored --nocapture`.
+/// dM_x/dφ about G over ρg∇ from ±1° of heel. In calm water and under the crest the two agree
+/// within 1 % (measured 0.5 % and 0.3–0.4 %); under the trough they do not (the sections keep
+/// 0.07–0.11 m more GM, the beam-sea difference of docs/timedomain.md, "Sections against
+/// panels"): printed, for that table (`cargo test --test suite beam_wave_gm -- --nocapture`).
 #[test]
-#[ignore]
 fn beam_wave_gm_by_sections_and_panels() {
     use paroll::timedomain::restoring::{SectionRestoring, StationWave};
     use paroll::waves::kinematics::EncounterComponent;
@@ -284,11 +284,14 @@ fn beam_wave_gm_by_sections_and_panels() {
                 } else {
                     let w = rho * G * c.condition.volume_m3;
                     let d = 2.0 * 1f64.to_radians();
-                    println!(
-                        "a {amplitude} m {label}: GM sections {:.3} m, panels {:.3} m",
-                        -(gm[0] - ms) / d / w,
-                        -(gm[1] - mp) / d / w
-                    );
+                    let (gs, gp) = (-(gm[0] - ms) / d / w, -(gm[1] - mp) / d / w);
+                    println!("a {amplitude} m {label}: GM sections {gs:.3} m, panels {gp:.3} m");
+                    if amplitude == 0.0 || label == "crest" {
+                        assert!(
+                            (gs / gp - 1.0).abs() < 0.01,
+                            "a {amplitude} m {label}: GM sections {gs} m, panels {gp} m"
+                        );
+                    }
                 }
             }
         }
