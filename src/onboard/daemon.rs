@@ -146,7 +146,8 @@ fn open_db(cfg: &DaemonConfig) -> Result<LoadedDb, String> {
     let states = &h.axes.device_states;
     if states.len() > 1 {
         return Err(format!(
-            "{} has {} device states ({}): this daemon reads databases of one device state;              build one with paroll build-db --device-state NAME for the state the ship sails in",
+            "{} has {} device states ({}): this daemon reads databases of one device state; \
+             build one with paroll build-db --device-state NAME for the state the ship sails in",
             path.display(),
             states.len(),
             states
