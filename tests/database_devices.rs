@@ -239,11 +239,13 @@ fn device_states_are_an_axis_that_round_trips_and_matches_the_declared_ships() {
     ] {
         assert!(text.contains(line), "{line}: {text}");
     }
-    let q = |state: &str| {
-        let o = paroll(&[
+    let db_path = out.display().to_string();
+    // The query of the head-sea cell at 0 kn… in the device state `state`, `extra` appended.
+    let query = |state: &str, extra: &[&str]| {
+        let mut args = vec![
             "query",
             "--db",
-            &out.display().to_string(),
+            &db_path,
             "--gm-m",
             "2.75",
             "--hs-m",
@@ -254,10 +256,14 @@ fn device_states_are_an_axis_that_round_trips_and_matches_the_declared_ships() {
             "180",
             "--speed-kn",
             "10",
-            "--json",
             "--device-state",
             state,
-        ]);
+        ];
+        args.extend_from_slice(extra);
+        paroll(&args)
+    };
+    let q = |state: &str| {
+        let o = query(state, &["--json"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         serde_json::from_slice::<serde_json::Value>(&o.stdout).expect("JSON")
     };
@@ -272,23 +278,7 @@ fn device_states_are_an_axis_that_round_trips_and_matches_the_declared_ships() {
     let got = |v: &serde_json::Value| v["cell"]["theta_sh_deg"].as_f64().map(|x| x as f32);
     assert_eq!(got(&a), want(1));
     assert_eq!(got(&b), want(2));
-    let o = paroll(&[
-        "query",
-        "--db",
-        &out.display().to_string(),
-        "--gm-m",
-        "2.75",
-        "--hs-m",
-        "7",
-        "--tp-s",
-        "12.5",
-        "--heading-deg",
-        "180",
-        "--speed-kn",
-        "10",
-        "--device-state",
-        "tank 9 m",
-    ]);
+    let o = query("tank 9 m", &[]);
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success() && e.contains("\"tank empty\""), "{e}");
 }

@@ -230,6 +230,7 @@ fn beam_wave_gm_by_sections_and_panels() {
     let g = c.condition.cog_m();
     let omega = 2.0 * std::f64::consts::PI / 12.55;
     let k = omega * omega / G;
+    let drafts = sections.station_drafts_m(&c.condition.pose);
     for amplitude in [0.0, 2.0, 3.0] {
         for (label, phase) in [("crest", 0.0), ("trough", std::f64::consts::PI)] {
             let comp = EncounterComponent {
@@ -264,7 +265,6 @@ fn beam_wave_gm_by_sections_and_panels() {
                     gy,
                     -g[0] * st + gz * ct + pose.heave_m,
                 );
-                let drafts = sections.station_drafts_m(&c.condition.pose);
                 let waves: Vec<StationWave> = (0..sections.n_stations())
                     .map(|s| {
                         StationWave::from_field(
