@@ -5,7 +5,10 @@
 //! caution before entry, warning inside, no chatter on the boundary, acknowledgement, cleared
 //! after exit, the forecast caution naming its time, refused inputs counted without effect, a
 //! client without rights unable to change the sea state or acknowledge, the stale-heading
-//! caution, the state re-published after the broker restarts, and the clean shutdown.
+//! caution, the state re-published after the broker restarts, and the clean shutdown; and the
+//! anti-rolling device state (Sec 1 [1.2.1] PaRoll2) on a database of three device states:
+//! the worst of them with a caution until a report arrives, the reported state, a level
+//! between two states, a refused report, the tank's GM loss added to a loading computer's GM.
 //!
 //! Needs mosquitto and mosquitto_passwd on the PATH (`apt-get install mosquitto`; `.ci/run`
 //! installs it).
@@ -595,4 +598,235 @@ async fn daemon_over_tls() {
     );
     stop_tx.send(true).expect("stop");
     let _ = tokio::time::timeout(Duration::from_secs(10), daemon).await;
+}
+
+/// Publishes `payload` on `topic` (QoS 1, not retained).
+async fn send(c: &AsyncClient, topic: &str, payload: &str) {
+    c.publish(topic, QoS::AtLeastOnce, false, payload.as_bytes().to_vec())
+        .await
+        .expect("publish");
+}
+
+/// The device states of the last status's guidance.
+fn states_used(log: &Log) -> Vec<String> {
+    last_status(log)
+        .and_then(|s| serde_json::from_value(s["guidance"]["device_states"].clone()).ok())
+        .unwrap_or_default()
+}
+
+/// The latest state of alert `name` with its text.
+fn alert(log: &Log, name: &str) -> Option<(String, String)> {
+    let topic = format!("paroll/alerts/{name}");
+    log.lock()
+        .expect("log")
+        .iter()
+        .rev()
+        .find(|m| m.1 == topic)
+        .and_then(|m| serde_json::from_str::<serde_json::Value>(&m.2).ok())
+        .map(|v| {
+            (
+                v["state"].as_str().unwrap_or_default().to_string(),
+                v["text"].as_str().unwrap_or_default().to_string(),
+            )
+        })
+}
+
+#[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+async fn daemon_takes_the_device_state_from_mqtt() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let port = free_port();
+    let _broker = Broker::start(dir.path(), port);
+    let db = dir.path().join("devices.prdb");
+    guidance_common::write_device_test_db(&db);
+    let nmea_port = free_port();
+    let (bridge, blog) = client(
+        port,
+        "bridge",
+        "bridge-secret",
+        &["paroll/status", "paroll/alerts/#"],
+    );
+    let _ = &bridge;
+    let (radar, _) = client(port, "wave-radar", "radar-secret", &[]);
+    let (automation, _) = client(port, "ship-automation", "automation-secret", &[]);
+    let (intruder, _) = client(port, "intruder", "intruder-secret", &[]);
+    // Head seas (waves from 000°, course 000°) at 0 kn, Hs 6 m: forbidden with the tank empty
+    // only (tests/guidance_common).
+    radar
+        .publish(
+            "paroll/in/sea-state",
+            QoS::AtLeastOnce,
+            true,
+            br#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    radar
+        .publish(
+            "paroll/in/loading",
+            QoS::AtLeastOnce,
+            true,
+            br#"{"condition": "Test condition"}"#.to_vec(),
+        )
+        .await
+        .expect("publish");
+    let pwfile = dir.path().join("daemon.pw");
+    std::fs::write(&pwfile, "daemon-secret\n").expect("pw");
+    let cfg = DaemonConfig::from_toml(
+        &format!(
+            r#"
+[database]
+path = "{db}"
+[alerts]
+min_active_s = 0.0
+[inputs]
+startup_grace_s = 0.3
+[devices]
+tank_level_tolerance_m = 0.25
+[nmea.policy]
+stale_after_s = 3.0
+[[nmea.sources]]
+name = "bridge-lan"
+kind = "udp"
+bind = "127.0.0.1:{nmea_port}"
+[mqtt]
+port = {port}
+username = "paroll-daemon"
+password_file = "{pw}"
+[status]
+interval_s = 0.5
+"#,
+            db = db.display(),
+            pw = pwfile.display()
+        ),
+        Path::new("test.toml"),
+    )
+    .expect("config");
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let (_reload_tx, reload_rx) = mpsc::channel(1);
+    let d = tokio::spawn(daemon::run(
+        cfg,
+        Control {
+            shutdown: stop_rx,
+            reload: reload_rx,
+        },
+    ));
+    let (nav, _on) = feeder(nmea_port);
+    *nav.lock().expect("nav") = (0.0, 0.0);
+    let three = ["tank 3.0 m", "tank 4.0 m", "tank empty"]
+        .map(String::from)
+        .to_vec();
+
+    // No report yet: the worst of the three states, forbidden (the empty tank's cell), with
+    // the caution saying so.
+    wait_until("the worst of three device states", 10.0, || {
+        states_used(&blog) == three
+            && alert(&blog, "input-devices").is_some_and(|a| a.0 == "active_unacknowledged")
+    })
+    .await;
+    let s = last_status(&blog).expect("status");
+    assert_eq!(s["guidance"]["cell"]["verdict"], "forbidden");
+    assert_eq!(s["guidance"]["plot"]["device_state"], "tank empty");
+    let (_, text) = alert(&blog, "input-devices").expect("caution");
+    assert!(
+        text.contains("no device state received on paroll/in/devices")
+            && text.contains("worst of 3 device states"),
+        "{text}"
+    );
+
+    // The tank control reports the tank at 3.0 m by name: that state alone, allowed.
+    send(
+        &automation,
+        "paroll/in/devices",
+        r#"{"state": "tank 3.0 m", "source": "tank-control"}"#,
+    )
+    .await;
+    wait_until("the reported state", 10.0, || {
+        states_used(&blog) == ["tank 3.0 m"]
+            && alert(&blog, "input-devices").is_some_and(|a| a.0 == "cleared")
+    })
+    .await;
+    let s = last_status(&blog).expect("status");
+    assert_eq!(s["guidance"]["cell"]["verdict"], "allowed");
+    assert_eq!(s["guidance"]["cell"]["theta_sh_deg"], 3.0);
+    assert_eq!(s["inputs"]["devices"]["state"], "tank 3.0 m");
+    assert_eq!(s["inputs"]["devices"]["source"], "tank-control");
+
+    // A client without rights cannot change it (the broker's ACL drops the message).
+    send(&intruder, "paroll/in/devices", r#"{"tank": "off"}"#).await;
+
+    // A level between the 3.0 and 4.0 m states: the worse of the two, with a caution.
+    send(
+        &automation,
+        "paroll/in/devices",
+        r#"{"tank": "on", "tank_level_m": 3.5}"#,
+    )
+    .await;
+    wait_until("the two bracketing states", 10.0, || {
+        states_used(&blog) == ["tank 3.0 m", "tank 4.0 m"]
+            && alert(&blog, "input-devices")
+                .is_some_and(|a| a.0 == "active_unacknowledged" && a.1.contains("between"))
+    })
+    .await;
+    let s = last_status(&blog).expect("status");
+    assert_eq!(s["guidance"]["cell"]["theta_sh_deg"], 4.0);
+    assert_eq!(
+        s["counters"]["mqtt"]["devices.accepted"], 2,
+        "the intruder's report never reached the daemon: {}",
+        s["counters"]
+    );
+
+    // A refused report: counted, and the state is unknown again (worst of all).
+    send(
+        &automation,
+        "paroll/in/devices",
+        r#"{"tank": "on", "tank_level_m": 3.5"#,
+    )
+    .await;
+    wait_until("the refused report", 10.0, || {
+        states_used(&blog) == three
+            && last_status(&blog)
+                .is_some_and(|s| s["counters"]["mqtt"]["devices.invalid_json"] == 1)
+    })
+    .await;
+    let (_, text) = alert(&blog, "input-devices").expect("caution");
+    assert!(text.contains("last device report was refused"), "{text}");
+    let s = last_status(&blog).expect("status");
+    assert!(s["inputs"]["devices"].is_null(), "{}", s["inputs"]);
+
+    // The loading computer's GM 1.6 m includes the tank's free surface: with the tank at
+    // 3.0 m its loss is added back (2.1 m, "Test condition"); with the tank empty there is
+    // none (1.6 m, "Light").
+    send(
+        &automation,
+        "paroll/in/devices",
+        r#"{"state": "tank 3.0 m"}"#,
+    )
+    .await;
+    send(
+        &radar,
+        "paroll/in/loading",
+        r#"{"gm_m": 1.6, "source": "loading-computer"}"#,
+    )
+    .await;
+    wait_until("the GM with the tank's loss added back", 10.0, || {
+        last_status(&blog).is_some_and(|s| {
+            s["guidance"]["plot"]["condition"] == "Test condition"
+                && (s["guidance"]["plot"]["gm_lookup_m"].as_f64().unwrap_or(0.0) - 2.1).abs() < 1e-9
+        })
+    })
+    .await;
+    send(&automation, "paroll/in/devices", r#"{"tank": "off"}"#).await;
+    wait_until("the GM of the empty tank", 10.0, || {
+        last_status(&blog).is_some_and(|s| {
+            s["guidance"]["plot"]["condition"] == "Light"
+                && s["guidance"]["plot"]["device_state"] == "tank empty"
+        })
+    })
+    .await;
+
+    stop_tx.send(true).expect("stop");
+    let r = tokio::time::timeout(Duration::from_secs(10), d)
+        .await
+        .expect("daemon stops within 10 s");
+    r.expect("task").expect("daemon ran");
 }

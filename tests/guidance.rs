@@ -8,7 +8,9 @@ mod guidance_common;
 use paroll::database::Database;
 use paroll::guidance::alerts::{AlertKind, AlertState, Inputs, Monitor};
 use paroll::guidance::forecast::{ForecastPoint, look_ahead};
-use paroll::guidance::{GuidanceOptions, SeaState, Situation, VerdictWord, evaluate};
+use paroll::guidance::{
+    DeviceSelection, GuidanceOptions, SeaState, Situation, VerdictWord, evaluate,
+};
 
 fn db() -> (tempfile::TempDir, Database) {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -28,6 +30,7 @@ fn sit(course: f64, speed: f64, hs: f64) -> Situation {
             wave_from_true_deg: 0.0,
         },
         gm_m: 2.0,
+        gm_includes_tank_free_surface: false,
     }
 }
 
@@ -193,6 +196,7 @@ fn forecast_names_the_first_forbidden_time_and_raises_a_caution() {
             loading: Ok(()),
             database: Ok(()),
             reload_refused: None,
+            devices: None,
         },
     );
     let a = changed
@@ -226,6 +230,7 @@ fn no_chatter_on_the_boundary() {
                 loading: Ok(()),
                 database: Ok(()),
                 reload_refused: None,
+                devices: None,
             },
         );
         events.extend(ch.into_iter().map(|a| (t - t0, a.name, a.state)));
@@ -259,4 +264,117 @@ fn no_chatter_on_the_boundary() {
     assert_eq!(near[0], (2.0, AlertState::ActiveUnacknowledged), "{near:?}");
     assert!(near.len() <= 2, "caution chatter: {near:?}");
     assert_eq!(near.last().map(|n| n.1), Some(AlertState::Cleared));
+}
+
+fn device_db() -> (tempfile::TempDir, Database) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let p = dir.path().join("devices.prdb");
+    guidance_common::write_device_test_db(&p);
+    let db = Database::open(&p).expect("open");
+    (dir, db)
+}
+
+fn with_devices(devices: DeviceSelection) -> GuidanceOptions {
+    GuidanceOptions {
+        devices,
+        ..GuidanceOptions::default()
+    }
+}
+
+/// Sec 1 [1.2.1] PaRoll2: one set of polar plots per device state; when the state is not known
+/// the guidance is the worst of the states that may apply, cell by cell, and says which.
+#[test]
+fn each_device_state_answers_from_its_plots_and_the_unknown_from_the_worst() {
+    let (_d, db) = device_db();
+    let s = sit(0.0, 0.0, 6.0);
+    let one = |i| evaluate(&db, &s, &with_devices(DeviceSelection::one(i))).expect("guidance");
+    let (t3, t4, empty) = (one(0), one(1), one(2));
+    assert_eq!(
+        (
+            t3.cell.verdict,
+            t3.cell.theta_sh_deg,
+            t3.plot.device_state.as_str()
+        ),
+        (VerdictWord::Allowed, Some(3.0), "tank 3.0 m")
+    );
+    assert_eq!(t4.cell.theta_sh_deg, Some(4.0));
+    assert_eq!(
+        (empty.cell.verdict, empty.plot.device_state.as_str()),
+        (VerdictWord::Forbidden, "tank empty")
+    );
+    assert_eq!(empty.device_states, vec!["tank empty".to_string()]);
+    // The state unknown: the worst of the three; head seas at rest are the empty tank's.
+    let worst = evaluate(&db, &s, &with_devices(DeviceSelection::all(3))).expect("worst");
+    assert_eq!(worst.cell.verdict, VerdictWord::Forbidden);
+    assert_eq!(worst.cell.theta_sh_deg, Some(20.0));
+    assert_eq!(worst.plot.device_state, "tank empty");
+    assert_eq!(worst.device_states.len(), 3);
+    // Its polar plot is the worst of the three, cell by cell.
+    let cond = 1;
+    let p = &worst.polar;
+    for (v, &speed) in p.speeds_kn.iter().enumerate() {
+        for (b, &beta) in p.headings_deg.iter().enumerate() {
+            let th = (0..3)
+                .map(|st| guidance_common::device_theta(st, cond, 6.0, speed, beta))
+                .fold(f32::MIN, f32::max);
+            let want = if th >= 12.5 {
+                VerdictWord::Forbidden
+            } else {
+                VerdictWord::Allowed
+            };
+            assert_eq!(p.verdict(v, b), want, "{speed} kn, β {beta}°");
+            assert_eq!(p.theta_sh_deg[v * p.headings_deg.len() + b], Some(th));
+        }
+    }
+    // Between the two levels: the worse of the tank at 3.0 and 4.0 m. Head seas at rest are
+    // allowed (neither is the empty tank); following seas at 20 kn are the 4.0 m tank's region.
+    let between = with_devices(DeviceSelection::of([0, 1]));
+    let g = evaluate(&db, &s, &between).expect("between");
+    assert_eq!(g.cell.verdict, VerdictWord::Allowed);
+    assert_eq!(g.cell.theta_sh_deg, Some(4.0));
+    let g = evaluate(&db, &sit(180.0, 20.0, 6.0), &between).expect("following");
+    assert_eq!(
+        (g.cell.verdict, g.plot.device_state.as_str()),
+        (VerdictWord::Forbidden, "tank 4.0 m")
+    );
+    // Its margins and alternatives come from the same worst lookup: at 20 kn in following
+    // seas the nearest allowed speed is below the 15 kn cell's half-way boundary (12.5 kn),
+    // with 1 kn clearance: 11.4 kn (12.4 kn is the last allowed sample).
+    let sp = g.alternatives.speed.expect("a speed");
+    assert!(close(sp.speed_kn, 11.4), "{sp:?}");
+    // A selection outside the database is refused.
+    assert!(evaluate(&db, &s, &with_devices(DeviceSelection::one(3))).is_err());
+}
+
+/// The database's GM axis excludes a simulated tank's free surface; a loading computer's GM
+/// includes it, and the lookup adds the state's loss back (README, "Anti-rolling devices and
+/// GM").
+#[test]
+fn a_loading_computer_gm_gets_the_tank_loss_back() {
+    let (_d, db) = device_db();
+    let lc = Situation {
+        gm_m: 1.6,
+        gm_includes_tank_free_surface: true,
+        ..sit(0.0, 0.0, 6.0)
+    };
+    let one = |s: &Situation, i| {
+        evaluate(&db, s, &with_devices(DeviceSelection::one(i))).expect("guidance")
+    };
+    // Tank at 3.0 m: 1.6 + 0.55 (loss at "Light", the nearest to 1.6) = 2.15, nearest "Test
+    // condition", whose own loss 0.5 gives 2.1.
+    let g = one(&lc, 0);
+    assert_eq!(g.plot.condition, "Test condition");
+    assert!(close(g.plot.gm_lookup_m, 2.1), "{}", g.plot.gm_lookup_m);
+    // Tank empty: no loss, 1.6 m is "Light".
+    let g = one(&lc, 2);
+    assert_eq!(g.plot.condition, "Light");
+    assert!(close(g.plot.gm_lookup_m, 1.6));
+    // A GM on the database's axis is used as it is.
+    let axis = Situation {
+        gm_includes_tank_free_surface: false,
+        ..lc
+    };
+    let g = one(&axis, 0);
+    assert_eq!(g.plot.condition, "Light");
+    assert!(close(g.plot.gm_lookup_m, 1.6));
 }

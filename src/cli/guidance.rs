@@ -20,7 +20,9 @@ use paroll::guidance::alerts::{Alert, AlertState, Priority};
 use paroll::guidance::messages::{
     self, AckMessage, DatabaseInfo, InputsStatus, STATUS_SCHEMA, Status,
 };
-use paroll::guidance::{self, Guidance, GuidanceOptions, SeaState, Situation, VerdictWord};
+use paroll::guidance::{
+    self, DeviceSelection, Guidance, GuidanceOptions, SeaState, Situation, VerdictWord,
+};
 use paroll::onboard::config::{MqttConfig, Topics};
 use paroll::onboard::mqtt::{self, MqttEvent};
 use paroll::plots::terminal::{self, CellKind, PlotSize, ShipMark};
@@ -72,9 +74,19 @@ pub struct GuidanceArgs {
     /// With --db: the speed through the water, kn.
     #[arg(long = "speed-kn", requires = "db")]
     pub speed_kn: Option<f64>,
-    /// With --db: the metacentric height GM of the present loading, m.
+    /// With --db: the metacentric height GM of the present loading, m (on the database's GM
+    /// axis: without a simulated tank's free surface, unless --gm-includes-tank-free-surface).
     #[arg(long = "gm-m", requires = "db")]
     pub gm_m: Option<f64>,
+    /// With --db: --gm-m includes the free-surface correction of the simulated anti-roll tank
+    /// (a loading computer's GM): each device state's loss is added back before the lookup.
+    #[arg(long = "gm-includes-tank-free-surface", requires = "db")]
+    pub gm_includes_tank_free_surface: bool,
+    /// With --db: the anti-rolling device state, by name (`paroll db info` lists them;
+    /// Sec 1 [1.2.1]); repeated: the worst of those states. Default: the database's only
+    /// state, or the worst of all its states.
+    #[arg(long = "device-state", requires = "db")]
+    pub device_state: Vec<String>,
     /// With --db: the worst of the bracketing plots and cells instead of the nearest.
     #[arg(long, requires = "db")]
     pub conservative: bool,
@@ -97,6 +109,11 @@ pub fn run(args: &GuidanceArgs, out: &Output) -> anyhow::Result<()> {
         ("--course-deg", args.course_deg.is_some()),
         ("--speed-kn", args.speed_kn.is_some()),
         ("--gm-m", args.gm_m.is_some()),
+        (
+            "--gm-includes-tank-free-surface",
+            args.gm_includes_tank_free_surface,
+        ),
+        ("--device-state", !args.device_state.is_empty()),
         ("--conservative", args.conservative),
         ("--notation", args.notation != 0),
     ];
@@ -168,6 +185,7 @@ fn run_db(args: &GuidanceArgs, db_path: &std::path::Path, out: &Output) -> anyho
             wave_from_true_deg: wave_from % 360.0,
         },
         gm_m: gm,
+        gm_includes_tank_free_surface: args.gm_includes_tank_free_surface,
     };
     guidance::check_situation(&situation)?;
     let db = paroll::database::Database::open(db_path)
@@ -179,9 +197,31 @@ fn run_db(args: &GuidanceArgs, db_path: &std::path::Path, out: &Output) -> anyho
         args.notation,
         h.criteria.len()
     );
+    let states = &h.axes.device_states;
+    let devices = if args.device_state.is_empty() {
+        DeviceSelection::all(states.len())
+    } else {
+        let mut picked = Vec::with_capacity(args.device_state.len());
+        for name in &args.device_state {
+            let i = db.device_state_index(name).with_context(|| {
+                format!(
+                    "--device-state {:?}: the database has {}",
+                    escape(name),
+                    states
+                        .iter()
+                        .map(|s| format!("\"{}\"", escape(&s.name)))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })?;
+            picked.push(i);
+        }
+        DeviceSelection::of(picked)
+    };
     let options = GuidanceOptions {
         notation: args.notation,
         conservative: args.conservative,
+        devices,
         ..GuidanceOptions::default()
     };
     let g = guidance::evaluate(&db, &situation, &options)?;
@@ -355,38 +395,68 @@ fn plot_section(g: &Guidance) -> Section {
             .collect::<Vec<_>>()
             .join(", ")
     };
+    // The ship's GM, and the GM looked up when the tank's loss was added back.
+    let ship_gm = if (p.gm_lookup_m - s.gm_m).abs() >= 0.005 && p.gm_lookup_m > 0.0 {
+        format!(
+            "ship {:.2} m, {:.2} m without the tank's free surface",
+            s.gm_m, p.gm_lookup_m
+        )
+    } else {
+        format!("ship {:.2} m", s.gm_m)
+    };
+    let mut lines = vec![(
+        Tone::Normal,
+        format!(
+            "\"{}\" GM {:.2} m ({ship_gm}), Hs {:.1} m (sea {:.2} m), Tz {:.2} s (sea {:.2} s)",
+            escape(&p.condition),
+            p.gm_m,
+            p.hs_m,
+            s.sea.hs_m,
+            p.tz_s,
+            s.sea.tz_s
+        ),
+    )];
+    // The device state (Sec 1 [1.2.1]), unless it is the one state of a ship file as declared.
+    let quoted = |v: &[String]| {
+        v.iter()
+            .map(|n| format!("\"{}\"", escape(n)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    match g.device_states.as_slice() {
+        [] => {}
+        [one] if one == paroll::devices::DECLARED_STATE_NAME => {}
+        [one] => lines.push((
+            Tone::Normal,
+            format!("anti-rolling devices: \"{}\"", escape(one)),
+        )),
+        several => lines.push((
+            Tone::Caution,
+            format!(
+                "anti-rolling devices: the worst of {} ({} here)",
+                quoted(several),
+                quoted(std::slice::from_ref(&p.device_state))
+            ),
+        )),
+    }
+    lines.push((
+        if p.flags.iter().any(|f| f != "heading_mirrored") {
+            Tone::Caution
+        } else {
+            Tone::Normal
+        },
+        format!(
+            "lookup {}, flags: {flags}",
+            if g.conservative {
+                "conservative (worst of the bracketing plots)"
+            } else {
+                "nearest"
+            }
+        ),
+    ));
     Section {
         title: "Plot used (Sec 1 [4.3.3])",
-        lines: vec![
-            (
-                Tone::Normal,
-                format!(
-                    "\"{}\" GM {:.2} m (ship {:.2} m), Hs {:.1} m (sea {:.2} m), Tz {:.2} s (sea {:.2} s)",
-                    escape(&p.condition),
-                    p.gm_m,
-                    s.gm_m,
-                    p.hs_m,
-                    s.sea.hs_m,
-                    p.tz_s,
-                    s.sea.tz_s
-                ),
-            ),
-            (
-                if p.flags.iter().any(|f| f != "heading_mirrored") {
-                    Tone::Caution
-                } else {
-                    Tone::Normal
-                },
-                format!(
-                    "lookup {}, flags: {flags}",
-                    if g.conservative {
-                        "conservative (worst of the bracketing plots)"
-                    } else {
-                        "nearest"
-                    }
-                ),
-            ),
-        ],
+        lines,
     }
 }
 
@@ -666,6 +736,19 @@ fn inputs_section(st: &Status, origin: Origin) -> Section {
                     ),
                 ),
                 None => (Tone::Caution, "loading: none".into()),
+            });
+            // Sec 1 [1.2.1] PaRoll2: what the ship reports of its anti-rolling devices.
+            lines.push(match &i.devices {
+                Some(d) => (
+                    Tone::Normal,
+                    format!(
+                        "anti-rolling devices {} ({}), age {}",
+                        escape(&d.value.describe()),
+                        escape(&d.value.source),
+                        span(d.age_s)
+                    ),
+                ),
+                None => (Tone::Dim, "anti-rolling devices: none reported".into()),
             });
             lines.push((
                 Tone::Normal,

@@ -33,8 +33,9 @@ pub enum Verdict {
 }
 
 impl Verdict {
-    /// Severity order used by the conservative lookup: forbidden 2, no verdict 1, allowed 0.
-    fn rank(self) -> u8 {
+    /// Severity order of the conservative lookup and of the worst of several device states:
+    /// forbidden 2, no verdict 1, allowed 0.
+    pub fn rank(self) -> u8 {
         match self {
             Verdict::Allowed => 0,
             Verdict::NoVerdict => 1,
@@ -251,7 +252,47 @@ fn mirror(heading_deg: f64) -> (f64, bool) {
     }
 }
 
+impl Lookup {
+    /// Whether this answer is worse than `other`: a more severe verdict ([`Verdict::rank`]), or
+    /// the same verdict with a larger θsh (a cell without a number counted as +∞), as the
+    /// conservative lookup orders cells.
+    pub fn is_worse_than(&self, other: &Lookup) -> bool {
+        let key = |l: &Lookup| {
+            if l.theta_sh_deg.is_nan() {
+                f32::INFINITY
+            } else {
+                l.theta_sh_deg
+            }
+        };
+        let (a, b) = (self.verdict.rank(), other.verdict.rank());
+        a > b || (a == b && key(self) > key(other))
+    }
+}
+
 impl Database {
+    /// The GM of the database's GM axis for device state `device_state`, from a GM that
+    /// **includes** the free-surface correction of the state's simulated tank (as a loading
+    /// computer gives it), m. The axis excludes it (the simulation carries the tank's fluid,
+    /// Sec 1 [3.2.6]; [`super::DeviceStateAxis::tank_gm_loss_m`]), so the state's loss is added
+    /// back: the loss of the condition nearest to `gm_with_tank_m` plus its own loss, taken
+    /// once more at the condition nearest to that sum (the losses of neighbouring conditions
+    /// differ only through their displacement). 0 is added for a state without a tank, and for
+    /// a state index outside the axis (the lookup flags that).
+    pub fn gm_without_tank_m(&self, device_state: usize, gm_with_tank_m: f64) -> f64 {
+        let Some(st) = self.header().axes.device_states.get(device_state) else {
+            return gm_with_tank_m;
+        };
+        if !gm_with_tank_m.is_finite() || self.gm_m.is_empty() {
+            return gm_with_tank_m;
+        }
+        let loss_at = |gm: f64| {
+            let i = nearest(&self.gm_m, gm).index;
+            st.tank_gm_loss_m.get(i).copied().unwrap_or(0.0)
+        };
+        let first = gm_with_tank_m + loss_at(gm_with_tank_m);
+        gm_with_tank_m + loss_at(first)
+    }
+
     /// Sec 1 [4.3.3]: the closest polar plot in GM, Tz and Hs: the nearest grid value on each
     /// axis (ties to the larger, flagged; beyond an end the end, flagged); if that (Tz, Hs) is
     /// outside the contour, the nearest Hs inside at that condition and Tz, flagged. Never

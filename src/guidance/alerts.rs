@@ -14,6 +14,7 @@
 //! | 3113 | `input-loading` | system caution | loading condition missing or refused |
 //! | 3114 | `database-unusable` | system caution | no database in use |
 //! | 3115 | `database-reload-refused` | system caution | a new database file was refused; the old one stays in use |
+//! | 3116 | `input-devices` | system caution | the anti-rolling device state is not known or not in the database: the guidance is the worst of the states that may apply (Sec 1 [1.2.1]) |
 //!
 //! States: `active_unacknowledged` → (ack) `active_acknowledged` → (condition gone) `cleared`;
 //! a warning whose condition goes before it is acknowledged is `rectified_unacknowledged` until
@@ -54,6 +55,8 @@ pub enum AlertKind {
     DatabaseUnusable,
     /// A new database file was refused.
     DatabaseReloadRefused,
+    /// The device state is unknown or not in the database (the worst of several is used).
+    InputDevices,
 }
 
 /// Alert priority (IEC 62923-1; the daemon raises no alarms: the rule's guidance is advisory).
@@ -82,7 +85,7 @@ pub enum AlertState {
 
 impl AlertKind {
     /// Every alert, in id order.
-    pub const ALL: [AlertKind; 10] = [
+    pub const ALL: [AlertKind; 11] = [
         AlertKind::ParametricRollForbidden,
         AlertKind::ParametricRollNear,
         AlertKind::ParametricRollForecast,
@@ -93,6 +96,7 @@ impl AlertKind {
         AlertKind::InputLoading,
         AlertKind::DatabaseUnusable,
         AlertKind::DatabaseReloadRefused,
+        AlertKind::InputDevices,
     ];
 
     /// The stable numeric alert identifier.
@@ -108,6 +112,7 @@ impl AlertKind {
             AlertKind::InputLoading => 3113,
             AlertKind::DatabaseUnusable => 3114,
             AlertKind::DatabaseReloadRefused => 3115,
+            AlertKind::InputDevices => 3116,
         }
     }
 
@@ -124,6 +129,7 @@ impl AlertKind {
             AlertKind::InputLoading => "input-loading",
             AlertKind::DatabaseUnusable => "database-unusable",
             AlertKind::DatabaseReloadRefused => "database-reload-refused",
+            AlertKind::InputDevices => "input-devices",
         }
     }
 
@@ -377,6 +383,9 @@ pub struct Inputs<'a> {
     pub database: Result<(), &'a str>,
     /// A refused reload, with its reason, while it is the latest word about the file.
     pub reload_refused: Option<&'a str>,
+    /// Why the guidance is not from one reported device state (the resolution's caution,
+    /// [`super::devices::Resolution::caution`]), while that lasts.
+    pub devices: Option<&'a str>,
 }
 
 /// A condition latched with a hysteresis and a minimum active time.
@@ -430,6 +439,14 @@ pub fn context_of(g: &Guidance) -> serde_json::Value {
                  "verdict": g.cell.verdict},
         "margins": g.margins,
     })
+}
+
+/// `s` with its first letter in capitals (an alert text is a sentence).
+fn capitalised(s: &str) -> String {
+    let mut c = s.chars();
+    c.next()
+        .map(|f| f.to_uppercase().chain(c).collect())
+        .unwrap_or_default()
 }
 
 fn fmt_opt(x: Option<f64>, unit: &str) -> String {
@@ -580,6 +597,14 @@ impl Monitor {
             &mut self.book,
             AlertKind::DatabaseReloadRefused,
             inputs.reload_refused.is_some(),
+            &text,
+            none.clone(),
+        );
+        let text = inputs.devices.map(capitalised).unwrap_or_default();
+        set(
+            &mut self.book,
+            AlertKind::InputDevices,
+            inputs.devices.is_some(),
             &text,
             none,
         );

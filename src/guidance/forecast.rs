@@ -95,6 +95,7 @@ pub fn look_ahead(
             speed_kn: p.speed_kn.unwrap_or(present.speed_kn),
             sea: p.sea,
             gm_m: present.gm_m,
+            gm_includes_tank_free_surface: present.gm_includes_tank_free_surface,
         };
         if super::check_situation(&s).is_err() {
             out.skipped += 1;

@@ -5,6 +5,7 @@
 //! be silently ignored), then every value checked against the shared ranges of
 //! [`crate::ranges`], so nothing absurd reaches the guidance.
 
+use super::devices::{DevicesInput, Switch};
 use super::forecast::{ForecastPoint, Outlook};
 use super::{Guidance, SeaState, alerts::Alert};
 use crate::ranges;
@@ -204,6 +205,94 @@ impl LoadingMessage {
     }
 }
 
+/// Topic `…/in/devices`: the state of the anti-rolling devices (Sec 1 [1.2.1] PaRoll2), from
+/// the ship's automation or the tank's control system: a device state of the database by name,
+/// or what the devices are doing (each part optional; a level means the tank is on).
+///
+/// ```json
+/// {"state": "tank 3.0 m", "source": "tank-control"}
+/// {"tank": "on", "tank_level_m": 3.05, "fins": "off", "source": "ams"}
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DevicesMessage {
+    /// A device state of the database by name (`paroll db info` lists them).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state: Option<String>,
+    /// The anti-roll tank `on` (filled, working) or `off` (empty, valves shut).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank: Option<Switch>,
+    /// The tank's filling level, m, [0, 30] (as `fluid_level_m` / `fluid_depth_m` of the ship
+    /// file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tank_level_m: Option<f64>,
+    /// The stabiliser fins `on` or `off`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fins: Option<Switch>,
+    /// Where it comes from.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub source: Option<String>,
+}
+
+/// The largest tank filling level a device report may give, m.
+pub const MAX_TANK_LEVEL_M: f64 = 30.0;
+
+impl DevicesMessage {
+    /// Checks the values: a name among `state_names` (the database's), or at least one of
+    /// `tank`, `tank_level_m`, `fins`, consistent (no level with the tank off).
+    pub fn check(&self, state_names: &[String]) -> Result<DevicesInput, MessageError> {
+        let source = short(&self.source, "mqtt");
+        let parts = self.tank.is_some() || self.tank_level_m.is_some() || self.fins.is_some();
+        match (&self.state, parts) {
+            (Some(_), true) => {
+                return Err(MessageError::Invalid(
+                    "give a state by name or the devices' parts (tank, tank_level_m, fins), not both"
+                        .into(),
+                ));
+            }
+            (None, false) => {
+                return Err(MessageError::Invalid(
+                    "give state, or at least one of tank, tank_level_m and fins".into(),
+                ));
+            }
+            (Some(name), false) if !state_names.iter().any(|n| n == name) => {
+                return Err(MessageError::Invalid(format!(
+                    "no device state {:?} in the database (it has: {})",
+                    name,
+                    state_names.join(", ")
+                )));
+            }
+            _ => {}
+        }
+        let level = match self.tank_level_m {
+            None => None,
+            Some(l) => {
+                if self.tank == Some(Switch::Off) {
+                    return Err(MessageError::Invalid(
+                        "tank_level_m with tank \"off\": an empty tank has no level".into(),
+                    ));
+                }
+                let range = ranges::Range {
+                    quantity: "tank filling level",
+                    unit: "m",
+                    min: 0.0,
+                    max: MAX_TANK_LEVEL_M,
+                    min_inclusive: false,
+                    max_inclusive: true,
+                };
+                Some(range.check("tank_level_m", l)?)
+            }
+        };
+        Ok(DevicesInput {
+            state: self.state.clone(),
+            tank: self.tank,
+            tank_level_m: level,
+            fins: self.fins,
+            source,
+        })
+    }
+}
+
 /// One point of a [`ForecastMessage`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -376,6 +465,9 @@ pub struct InputsStatus {
     pub sea_state: Option<Aged<SeaStateInput>>,
     /// Loading.
     pub loading: Option<Aged<LoadingInput>>,
+    /// The anti-rolling devices as last reported (`…/in/devices`).
+    #[serde(default)]
+    pub devices: Option<Aged<DevicesInput>>,
     /// Forecast (its points are in `Status::forecast`).
     pub forecast_source: Option<String>,
 }
@@ -467,6 +559,39 @@ mod tests {
         assert!(m.check(&conds).is_err());
         let m: LoadingMessage = parse(br#"{"gm_m": 0}"#).expect("parse");
         assert!(m.check(&conds).is_err());
+    }
+
+    #[test]
+    fn device_reports_by_name_or_parts() {
+        let names = vec!["tank 3.0 m".to_string(), "tank empty".to_string()];
+        let ok = |j: &str| {
+            parse::<DevicesMessage>(j.as_bytes())
+                .and_then(|m| m.check(&names))
+                .map_err(|e| e.to_string())
+        };
+        assert_eq!(
+            ok(r#"{"state": "tank empty"}"#).map(|d| d.state),
+            Ok(Some("tank empty".into()))
+        );
+        let d = ok(r#"{"tank": "on", "tank_level_m": 3.05, "fins": "off", "source": "ams"}"#)
+            .expect("parts");
+        assert_eq!(
+            (d.tank, d.tank_level_m, d.fins, d.source.as_str()),
+            (Some(Switch::On), Some(3.05), Some(Switch::Off), "ams")
+        );
+        for (bad, why) in [
+            (r#"{"state": "tank 9 m"}"#, "no device state"),
+            (r#"{"state": "tank empty", "tank": "off"}"#, "not both"),
+            (r#"{}"#, "at least one"),
+            (r#"{"tank": "off", "tank_level_m": 2}"#, "no level"),
+            (r#"{"tank_level_m": -1}"#, "tank_level_m"),
+            (r#"{"tank_level_m": 31}"#, "tank_level_m"),
+            (r#"{"tank": "half"}"#, "unknown variant"),
+            (r#"{"tank": "on", "level": 3}"#, "unknown field"),
+        ] {
+            let e = ok(bad).expect_err(bad);
+            assert!(e.contains(why), "{bad}: {e}");
+        }
     }
 
     #[test]

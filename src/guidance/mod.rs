@@ -25,11 +25,13 @@
 //! the course.
 
 pub mod alerts;
+pub mod devices;
 pub mod forecast;
 pub mod messages;
 
 use crate::database::{CellStatus, Database, Lookup, LookupFlags, Query, Verdict};
 use crate::waves::{RelativeWave, relative_wave};
+pub use devices::DeviceSelection;
 use serde::{Deserialize, Serialize};
 
 /// A sea state as the guidance uses it.
@@ -54,6 +56,12 @@ pub struct Situation {
     pub sea: SeaState,
     /// Metacentric height of the present loading condition, m.
     pub gm_m: f64,
+    /// Whether `gm_m` includes the free-surface correction of the ship's simulated anti-roll
+    /// tank (a loading computer's GM does; the database's GM axis does not): the lookup then
+    /// adds each device state's loss back (see [`devices`]). `false`: `gm_m` is on the
+    /// database's axis (a condition given by name, a GM without the tank's correction).
+    #[serde(default)]
+    pub gm_includes_tank_free_surface: bool,
 }
 
 /// How the guidance is computed.
@@ -62,10 +70,11 @@ pub struct Situation {
 pub struct GuidanceOptions {
     /// Index of the notation among the database's criteria (0: the first).
     pub notation: usize,
-    /// Index of the anti-rolling device state among the database's `axes.device_states`
-    /// (0: the first; set by the daemon from its device input, not by a file).
+    /// The anti-rolling device state(s) among the database's `axes.device_states` (default
+    /// the first; several: the worst of them, cell by cell; set by the daemon from its device
+    /// input ([`devices::resolve`]), not by a file).
     #[serde(skip)]
-    pub device_state: usize,
+    pub devices: DeviceSelection,
     /// The worst of the bracketing cells instead of the nearest (see
     /// [`crate::database::lookup`]).
     pub conservative: bool,
@@ -83,7 +92,7 @@ impl Default for GuidanceOptions {
     fn default() -> Self {
         GuidanceOptions {
             notation: 0,
-            device_state: 0,
+            devices: DeviceSelection::default(),
             conservative: false,
             speed_resolution_kn: 0.1,
             course_resolution_deg: 1.0,
@@ -157,6 +166,11 @@ pub struct PlotRef {
     pub condition: String,
     /// Its GM, m.
     pub gm_m: f64,
+    /// The GM the plot was looked up with, m: the situation's, with the device state's tank
+    /// free-surface loss added back when the situation's GM includes it
+    /// ([`Situation::gm_includes_tank_free_surface`]).
+    #[serde(default)]
+    pub gm_lookup_m: f64,
     /// Tz of the plot, s.
     pub tz_s: f64,
     /// Hs of the plot, m.
@@ -274,6 +288,11 @@ pub struct Guidance {
     pub relative: RelativeWave,
     /// The polar plot used.
     pub plot: PlotRef,
+    /// The anti-rolling device states the verdicts are read from (Sec 1 [1.2.1]): one, the
+    /// state in use; several, the worst of them cell by cell (the present state unknown or
+    /// between two of the database's, [`devices`]).
+    #[serde(default)]
+    pub device_states: Vec<String>,
     /// The present cell.
     pub cell: CellRef,
     /// Distances to the nearest forbidden cell.
@@ -358,7 +377,9 @@ pub fn check_options(o: &GuidanceOptions) -> Result<(), GuidanceError> {
     Ok(())
 }
 
-/// The lookup of `db` at course `course_deg` and speed `speed_kn` in situation `s`.
+/// The lookup of `db` at course `course_deg` and speed `speed_kn` in situation `s`: for the
+/// device states of `o.devices`, the worst of their answers ([`Lookup::is_worse_than`]), each
+/// looked up at its own GM ([`gm_for_state`]).
 pub fn lookup_at(
     db: &Database,
     s: &Situation,
@@ -374,9 +395,9 @@ pub fn lookup_at(
     } else {
         rel.beta_deg
     };
-    let q = Query {
-        device_state: o.device_state,
-        gm_m: s.gm_m,
+    let query = |state: usize| Query {
+        device_state: state,
+        gm_m: gm_for_state(db, s, state),
         tz_s: s.sea.tz_s,
         hs_m: s.sea.hs_m,
         heading_deg: beta_full,
@@ -384,7 +405,25 @@ pub fn lookup_at(
         notation: o.notation,
         conservative: o.conservative,
     };
-    (rel, db.lookup(&q))
+    let mut states = o.devices.iter();
+    // An empty selection asks for the first state (its lookup flags a state outside the axis).
+    let mut worst = db.lookup(&query(states.next().unwrap_or(0)));
+    for st in states {
+        let l = db.lookup(&query(st));
+        if l.is_worse_than(&worst) {
+            worst = l;
+        }
+    }
+    (rel, worst)
+}
+
+/// The GM on the database's axis for device state `state` in situation `s`, m.
+pub fn gm_for_state(db: &Database, s: &Situation, state: usize) -> f64 {
+    if s.gm_includes_tank_free_surface {
+        db.gm_without_tank_m(state, s.gm_m)
+    } else {
+        s.gm_m
+    }
 }
 
 /// The guidance for `s` from `db` (module documentation). Refuses a situation outside the
@@ -405,10 +444,10 @@ pub fn evaluate(
             header.criteria.len()
         ))
     })?;
-    if o.device_state >= header.axes.device_states.len() {
+    if !o.devices.fits(header.axes.device_states.len()) {
         return Err(GuidanceError::Options(format!(
-            "device state index {} but the database has {} device state(s)",
-            o.device_state,
+            "device states {:?} but the database has {} device state(s)",
+            o.devices.iter().collect::<Vec<_>>(),
             header.axes.device_states.len()
         )));
     }
@@ -419,6 +458,7 @@ pub fn evaluate(
         device_state: axes.device_states[p.device_state].name.clone(),
         condition: axes.conditions[p.condition.index].name.clone(),
         gm_m: p.condition.value,
+        gm_lookup_m: gm_for_state(db, s, p.device_state),
         tz_s: p.tz.value,
         hs_m: p.hs.value,
         flags: flag_names(here.flags),
@@ -520,11 +560,28 @@ pub fn evaluate(
         starboard: course_alt(1),
     };
 
-    let polar = polar_grid(db, &here, criterion.limit_deg[p.condition.index]);
+    // The plot of each state at the present situation; several: the worst, cell by cell.
+    let plots: Vec<Lookup> = o
+        .devices
+        .iter()
+        .map(|st| {
+            let one = GuidanceOptions {
+                devices: DeviceSelection::one(st),
+                ..*o
+            };
+            lookup_at(db, s, s.course_true_deg, s.speed_kn, &one).1
+        })
+        .collect();
+    let polar = polar_grid(db, &plots, &criterion.limit_deg);
     Ok(Guidance {
         situation: *s,
         relative,
         plot,
+        device_states: o
+            .devices
+            .iter()
+            .map(|i| axes.device_states[i].name.clone())
+            .collect(),
         cell,
         margins,
         alternatives,
@@ -534,22 +591,40 @@ pub fn evaluate(
     })
 }
 
-/// Every cell of the plot `here` was read from, with its verdict against `limit_deg`.
-fn polar_grid(db: &Database, here: &Lookup, limit_deg: f64) -> PolarGrid {
-    let p = here.plot;
-    let view = db.plot(p.device_state, p.condition.index, p.tz.index, p.hs.index);
-    let mut verdicts = String::with_capacity(view.status.len());
-    let mut theta_sh = Vec::with_capacity(view.status.len());
-    for (k, &st) in view.status.iter().enumerate() {
-        let status = CellStatus::from_u8(st).unwrap_or(CellStatus::NotComputed);
-        let th = view.theta_sh_deg[k];
-        let v: VerdictWord = crate::database::lookup::verdict(status, th, limit_deg).into();
-        verdicts.push(v.letter());
+/// Every cell of the plots the lookups `plots` were read from (one per device state), with its
+/// verdict against the notation's limits `limit_deg` (per condition); several plots: per cell
+/// the worst of them ([`Verdict::rank`], then the larger θsh).
+fn polar_grid(db: &Database, plots: &[Lookup], limit_deg: &[f64]) -> PolarGrid {
+    let a = &db.header().axes;
+    let n = a.speeds_kn.len() * a.headings_deg.len();
+    let mut worst: Vec<(Verdict, f32)> = vec![(Verdict::Allowed, f32::NEG_INFINITY); n];
+    for (j, here) in plots.iter().enumerate() {
+        let p = here.plot;
+        let view = db.plot(p.device_state, p.condition.index, p.tz.index, p.hs.index);
+        let limit = limit_deg
+            .get(p.condition.index)
+            .copied()
+            .unwrap_or(f64::NAN);
+        for (k, &st) in view.status.iter().enumerate().take(n) {
+            let status = CellStatus::from_u8(st).unwrap_or(CellStatus::NotComputed);
+            let th = view.theta_sh_deg[k];
+            let v = crate::database::lookup::verdict(status, th, limit);
+            let key = |t: f32| if t.is_nan() { f32::INFINITY } else { t };
+            let (wv, wt) = worst[k];
+            if j == 0 || v.rank() > wv.rank() || (v.rank() == wv.rank() && key(th) > key(wt)) {
+                worst[k] = (v, th);
+            }
+        }
+    }
+    let mut verdicts = String::with_capacity(n);
+    let mut theta_sh = Vec::with_capacity(n);
+    for &(v, th) in &worst {
+        verdicts.push(VerdictWord::from(v).letter());
         theta_sh.push(th.is_finite().then_some(th));
     }
     PolarGrid {
-        speeds_kn: view.speeds_kn.to_vec(),
-        headings_deg: view.headings_deg.to_vec(),
+        speeds_kn: a.speeds_kn.clone(),
+        headings_deg: a.headings_deg.clone(),
         verdicts,
         theta_sh_deg: theta_sh,
     }

@@ -82,7 +82,7 @@ impl GuidanceConfig {
         let d = GuidanceOptions::default();
         GuidanceOptions {
             notation: 0,
-            device_state: 0,
+            devices: crate::guidance::DeviceSelection::default(),
             conservative: self.conservative,
             speed_resolution_kn: self.speed_resolution_kn.unwrap_or(d.speed_resolution_kn),
             course_resolution_deg: self
@@ -118,6 +118,35 @@ impl Default for InputsConfig {
             initial_condition: None,
             initial_gm_m: None,
             startup_grace_s: 10.0,
+        }
+    }
+}
+
+/// `[devices]`: the anti-rolling devices' state (NR 667 Sec 1 [1.2.1] PaRoll2), reported on
+/// `…/in/devices` ([`crate::guidance::devices`]).
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DevicesConfig {
+    /// The device state until a report arrives: a state name of the database (none: unknown,
+    /// the worst of the database's states).
+    pub initial_state: Option<String>,
+    /// A device report older than this is stale, s (none: never).
+    pub max_age_s: Option<f64>,
+    /// A reported tank level within this of a state's level is that state, m.
+    pub tank_level_tolerance_m: f64,
+    /// Whether a GM received as a number (`gm_m` of `…/in/loading`, `inputs.initial_gm_m`)
+    /// includes the simulated anti-roll tank's free-surface correction, as a loading computer's
+    /// does: the lookup then adds each state's loss back (the database's GM axis excludes it).
+    pub loading_gm_includes_tank_free_surface: bool,
+}
+
+impl Default for DevicesConfig {
+    fn default() -> Self {
+        DevicesConfig {
+            initial_state: None,
+            max_age_s: None,
+            tank_level_tolerance_m: 0.25,
+            loading_gm_includes_tank_free_surface: true,
         }
     }
 }
@@ -218,6 +247,8 @@ pub struct Topics {
     pub forecast: String,
     /// `…/in/ack`.
     pub ack: String,
+    /// `…/in/devices`.
+    pub devices: String,
 }
 
 impl Topics {
@@ -232,6 +263,7 @@ impl Topics {
             loading: format!("{p}/in/loading"),
             forecast: format!("{p}/in/forecast"),
             ack: format!("{p}/in/ack"),
+            devices: format!("{p}/in/devices"),
         }
     }
 }
@@ -326,6 +358,9 @@ pub struct DaemonConfig {
     /// Input ages.
     #[serde(default)]
     pub inputs: InputsConfig,
+    /// The anti-rolling devices' state.
+    #[serde(default)]
+    pub devices: DevicesConfig,
     /// NMEA inputs.
     #[serde(default)]
     pub nmea: NmeaConfig,
@@ -453,6 +488,19 @@ impl DaemonConfig {
             crate::ranges::GM_M
                 .check("inputs.initial_gm_m", gm)
                 .map_err(|e| e.to_string())?;
+        }
+        let d = &self.devices;
+        if let Some(m) = d.max_age_s.filter(|m| !finite_in(*m, 1.0, 1e9)) {
+            return Err(format!("devices.max_age_s = {m} must be ≥ 1 s"));
+        }
+        if !finite_in(d.tank_level_tolerance_m, 0.0, 5.0) {
+            return Err(format!(
+                "devices.tank_level_tolerance_m = {} must be in [0, 5] m",
+                d.tank_level_tolerance_m
+            ));
+        }
+        if d.initial_state.as_deref().is_some_and(str::is_empty) {
+            return Err("devices.initial_state must name a device state of the database".into());
         }
         self.nmea
             .policy

@@ -1,8 +1,10 @@
 //! `paroll daemon`: the onboard guidance of NR 667 Sec 1 [4.3] as a service.
 //!
 //! Heading and speed arrive as NMEA 0183 ([`super::sources`], [`super::nmea`]); the sea state,
-//! the loading condition, forecasts and acknowledgements as MQTT messages
-//! ([`crate::guidance::messages`]). On every accepted input the guidance is evaluated from the
+//! the loading condition, the anti-rolling device state, forecasts and acknowledgements as MQTT
+//! messages ([`crate::guidance::messages`]). The device state picks the database's set of polar
+//! plots (Sec 1 [1.2.1] PaRoll2); unknown, it is the worst of the sets that may apply
+//! ([`crate::guidance::devices`]). On every accepted input the guidance is evaluated from the
 //! memory-mapped database ([`crate::guidance::evaluate`], Sec 1 [4.3.2]–[4.3.3]), the forecast
 //! looked ahead (Sec 1 [4.3.4]) and the alerts updated ([`crate::guidance::alerts`],
 //! Sec 1 [4.3.1]); a changed alert is published at once, the status at a fixed rate and on
@@ -17,11 +19,13 @@ use super::mqtt::{self, MqttEvent};
 use super::nmea::{self, NavState, NmeaCounters, ParseOptions};
 use super::sources::{self, RawLine};
 use crate::database::Database;
+use crate::database::DeviceStateAxis;
 use crate::guidance::alerts::{Alert, Inputs, Monitor};
+use crate::guidance::devices::{self, DevicesInput};
 use crate::guidance::forecast::{Outlook, look_ahead};
 use crate::guidance::messages::{
-    self, AckMessage, Aged, DatabaseInfo, ForecastInput, ForecastMessage, InputFix, InputsStatus,
-    LoadingInput, LoadingMessage, SeaStateInput, SeaStateMessage, Status,
+    self, AckMessage, Aged, DatabaseInfo, DevicesMessage, ForecastInput, ForecastMessage, InputFix,
+    InputsStatus, LoadingInput, LoadingMessage, SeaStateInput, SeaStateMessage, Status,
 };
 use crate::guidance::{Guidance, GuidanceOptions, SeaState, Situation, evaluate};
 use rumqttc::{AsyncClient, QoS};
@@ -78,6 +82,8 @@ struct LoadedDb {
     info: DatabaseInfo,
     notation: usize,
     conditions: Vec<(String, f64)>,
+    /// The device states (Sec 1 [1.2.1]), one set of polar plots each.
+    device_states: Vec<DeviceStateAxis>,
 }
 
 /// The latest Signal K wave values (value, when received).
@@ -104,6 +110,11 @@ struct State {
     sea: Option<(SeaStateInput, Instant, f64)>,
     signalk: SignalKParts,
     loading: Option<(LoadingInput, Instant)>,
+    /// The anti-rolling devices as last reported, or why the last report was refused (a
+    /// refused report makes the state unknown: the devices may have changed).
+    devices: Result<(DevicesInput, Instant), String>,
+    /// Why the guidance is not from one reported device state ([`devices::resolve`]).
+    devices_caution: Option<String>,
     forecast: Option<ForecastInput>,
     monitor: Monitor,
     guidance: Option<Guidance>,
@@ -140,23 +151,6 @@ fn open_db(cfg: &DaemonConfig) -> Result<LoadedDb, String> {
             path.display()
         ));
     }
-    // Sec 1 [1.2.1] PaRoll2: a database with several device states holds one set of polar
-    // plots per state; this daemon has no device-state input, so it could not know which set
-    // applies. Refused (the guidance says why) rather than answered from an arbitrary set.
-    let states = &h.axes.device_states;
-    if states.len() > 1 {
-        return Err(format!(
-            "{} has {} device states ({}): this daemon reads databases of one device state; \
-             build one with paroll build-db --device-state NAME for the state the ship sails in",
-            path.display(),
-            states.len(),
-            states
-                .iter()
-                .map(|s| format!("\"{}\"", s.name))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ));
-    }
     let notation = match &cfg.guidance.notation {
         None => 0,
         Some(n) => h
@@ -187,11 +181,13 @@ fn open_db(cfg: &DaemonConfig) -> Result<LoadedDb, String> {
         .iter()
         .map(|c| (c.name.clone(), c.gm_m))
         .collect();
+    let device_states = h.axes.device_states.clone();
     Ok(LoadedDb {
         db,
         info,
         notation,
         conditions,
+        device_states,
     })
 }
 
@@ -208,6 +204,7 @@ impl State {
             NavState::new(nmea::NavPolicy::default()).expect("default policy is valid")
         });
         let monitor = Monitor::new(cfg.alerts);
+        let no_devices = format!("no device state received on {}", topics.devices);
         let mut s = State {
             opts,
             topics,
@@ -222,6 +219,8 @@ impl State {
             sea: None,
             signalk: SignalKParts::default(),
             loading: None,
+            devices: Err(no_devices),
+            devices_caution: None,
             forecast: None,
             monitor,
             guidance: None,
@@ -246,7 +245,36 @@ impl State {
             }
         }
         s.initial_loading();
+        s.initial_devices();
         s
+    }
+
+    /// The device state of `[devices] initial_state` until a report arrives.
+    fn initial_devices(&mut self) {
+        if self.devices.is_ok() {
+            return;
+        }
+        let Some(name) = self.cfg.devices.initial_state.clone() else {
+            return;
+        };
+        let msg = DevicesMessage {
+            state: Some(name),
+            tank: None,
+            tank_level_m: None,
+            fins: None,
+            source: Some("config".into()),
+        };
+        match msg.check(&self.device_state_names()) {
+            Ok(d) => self.devices = Ok((d, Instant::now())),
+            Err(e) => tracing::warn!(error = %e, "initial device state not usable"),
+        }
+    }
+
+    /// The names of the database's device states (none without a database).
+    fn device_state_names(&self) -> Vec<String> {
+        self.db.as_ref().map_or_else(Vec::new, |d| {
+            d.device_states.iter().map(|s| s.name.clone()).collect()
+        })
     }
 
     /// The loading of `[inputs]` until one arrives.
@@ -291,6 +319,7 @@ impl State {
                     }
                 }
                 self.initial_loading();
+                self.initial_devices();
             }
             Err(e) => {
                 tracing::error!(reason = why, error = %e, "new database refused");
@@ -338,6 +367,18 @@ impl State {
         }
     }
 
+    /// The device report in use, or why there is none (missing, refused, stale).
+    fn devices_report(&self, now: Instant) -> Result<&DevicesInput, String> {
+        match (&self.devices, self.cfg.devices.max_age_s) {
+            (Err(why), _) => Err(why.clone()),
+            (Ok((_, t)), Some(max)) if now.duration_since(*t).as_secs_f64() > max => Err(format!(
+                "the device report is {:.0} s old (limit {max:.0} s)",
+                now.duration_since(*t).as_secs_f64()
+            )),
+            (Ok((d, _)), _) => Ok(d),
+        }
+    }
+
     /// Re-evaluates the guidance and the alerts; returns the alerts that changed.
     fn evaluate(&mut self, now: Instant, now_unix: f64) -> Vec<Alert> {
         let heading = self.nav.heading(now);
@@ -366,13 +407,26 @@ impl State {
             (heading, speed, &sea_r, &loading_r, &self.db)
         {
             let sea = self.sea.as_ref().map(|s| s.0.sea);
-            let gm = self.loading.as_ref().map(|l| l.0.gm_m);
-            if let (Some(sea), Some(gm_m)) = (sea, gm) {
+            let loading = self.loading.as_ref().map(|l| &l.0);
+            // Sec 1 [1.2.1]: the device states the guidance reads.
+            let report = self.devices_report(now);
+            let resolution = devices::resolve(
+                &db.device_states,
+                report.as_ref().map_err(String::as_str).copied(),
+                self.cfg.devices.tank_level_tolerance_m,
+            );
+            self.opts.devices = resolution.selection;
+            self.devices_caution = resolution.caution;
+            if let (Some(sea), Some(l)) = (sea, loading) {
                 let s = Situation {
                     course_true_deg: h.value,
                     speed_kn: v.value,
                     sea,
-                    gm_m,
+                    gm_m: l.gm_m,
+                    // A condition by name is on the database's axis; a number is the loading
+                    // computer's, with the tank's free surface as configured.
+                    gm_includes_tank_free_surface: l.condition.is_none()
+                        && self.cfg.devices.loading_gm_includes_tank_free_surface,
                 };
                 match evaluate(&db.db, &s, &self.opts) {
                     Ok(g) => {
@@ -409,6 +463,11 @@ impl State {
             loading: lr.as_ref().map(|_| ()).map_err(String::as_str),
             database: db_r.as_ref().map(|_| ()).map_err(String::as_str),
             reload_refused: self.reload_refused.as_deref(),
+            devices: if grace || self.db.is_none() {
+                None
+            } else {
+                self.devices_caution.as_deref()
+            },
         };
         self.monitor.update(now_unix, &inputs)
     }
@@ -449,6 +508,22 @@ impl State {
                     self.loading = Some((l, now));
                 }),
             )
+        } else if topic == t.devices {
+            let names = self.device_state_names();
+            let r = messages::parse::<DevicesMessage>(payload).and_then(|m| m.check(&names));
+            let r = match r {
+                Ok(d) => {
+                    tracing::info!(report = %d.describe(), source = %d.source, "anti-rolling devices");
+                    self.devices = Ok((d, now));
+                    Ok(())
+                }
+                Err(e) => {
+                    // The devices may have changed to what the report could not say.
+                    self.devices = Err(format!("the last device report was refused ({e})"));
+                    Err(e)
+                }
+            };
+            ("devices", r)
         } else if topic == t.forecast {
             let r = messages::parse::<ForecastMessage>(payload).and_then(|m| m.check());
             (
@@ -602,6 +677,10 @@ impl State {
                 age_s: now.duration_since(*t).as_secs_f64(),
             }),
             forecast_source: self.forecast.as_ref().map(|f| f.source.clone()),
+            devices: self.devices.as_ref().ok().map(|(d, t)| Aged {
+                value: d.clone(),
+                age_s: now.duration_since(*t).as_secs_f64(),
+            }),
         };
         Status {
             schema: messages::STATUS_SCHEMA.into(),
@@ -623,7 +702,7 @@ impl State {
     /// What makes a status different from the last one (not the time and the ages).
     fn signature(&self) -> String {
         serde_json::json!({
-            "g": self.guidance.as_ref().map(|g| (&g.cell, &g.plot, &g.margins, &g.alternatives)),
+            "g": self.guidance.as_ref().map(|g| (&g.cell, &g.plot, &g.margins, &g.alternatives, &g.device_states)),
             "u": self.guidance_unavailable,
             "a": self.monitor.book.pending().iter().map(|a| (a.id, a.state, a.revision)).collect::<Vec<_>>(),
             "f": self.outlook.as_ref().map(|o| o.first_forbidden),
@@ -811,7 +890,7 @@ pub async fn run(cfg: DaemonConfig, mut control: Control) -> Result<(), DaemonEr
             ev = mqtt_rx.recv() => match ev {
                 Some(MqttEvent::Connected) => {
                     let t = &st.topics;
-                    for topic in [&t.sea_state, &t.loading, &t.forecast, &t.ack] {
+                    for topic in [&t.sea_state, &t.loading, &t.forecast, &t.ack, &t.devices] {
                         let _ = out.client.try_subscribe(topic.clone(), QoS::AtLeastOnce);
                     }
                     if let Some(sk) = &st.cfg.mqtt.signalk {

@@ -39,6 +39,7 @@ impl Broker {
             ("paroll-daemon", "daemon-secret"),
             ("wave-radar", "radar-secret"),
             ("bridge", "bridge-secret"),
+            ("ship-automation", "automation-secret"),
             ("intruder", "intruder-secret"),
         ]
         .iter()
