@@ -1,7 +1,10 @@
 //! `paroll guidance` (NR 667 Sec 1 [4.3.1], [4.3.4]): the database-only answer (`--db`) on the
-//! bundled sample database, the refusal of absurd situations, and `--once` against a running
+//! bundled sample database, the device states of a PaRoll2 database (tests/guidance_common), the
+//! refusal of absurd situations, and `--once` against a running
 //! `paroll daemon --demo`.
 #![cfg(feature = "onboard")]
+
+mod guidance_common;
 
 use std::path::PathBuf;
 use std::process::{Child, Command, Output, Stdio};
@@ -225,4 +228,73 @@ fn once_against_the_demo_daemon() {
     assert_eq!(out.status.code(), Some(1));
     let err = text(&out.stderr);
     assert!(err.contains("no status on topic paroll/status"), "{err}");
+}
+
+/// Sec 1 [1.2.1] PaRoll2: `--device-state` reads that state's plots, by default the worst of
+/// all; `--gm-includes-tank-free-surface` adds the state's tank loss to the GM given.
+#[test]
+fn db_mode_reads_the_device_state_asked_for_or_the_worst_of_all() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let db = dir.path().join("devices.prdb");
+    guidance_common::write_device_test_db(&db);
+    // Head seas at rest, Hs 6 m, Tz 8 s, "Test condition" (GM 2.0 m).
+    let run = |extra: &[&str], gm: &str| {
+        let mut c = paroll();
+        c.arg("guidance").arg("--db").arg(&db);
+        c.args([
+            "--hs-m",
+            "6",
+            "--tz-s",
+            "8",
+            "--wave-from-deg",
+            "0",
+            "--course-deg",
+            "0",
+            "--speed-kn",
+            "0",
+            "--gm-m",
+            gm,
+        ]);
+        c.args(extra).output().expect("run paroll")
+    };
+    let out = run(&[], "2.0");
+    let stdout = text(&out.stdout);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(stdout.contains("FORBIDDEN"), "{stdout}");
+    assert!(
+        stdout.contains(
+            r#"anti-rolling devices: the worst of "tank 3.0 m", "tank 4.0 m", "tank empty" ("tank empty" here)"#
+        ),
+        "{stdout}"
+    );
+    let out = run(&["--device-state", "tank 3.0 m"], "2.0");
+    let stdout = text(&out.stdout);
+    assert!(stdout.contains("ALLOWED"), "{stdout}");
+    assert!(
+        stdout.contains(r#"anti-rolling devices: "tank 3.0 m""#),
+        "{stdout}"
+    );
+    let out = run(&["--device-state", "tank 9 m"], "2.0");
+    let stderr = text(&out.stderr);
+    assert!(!out.status.success());
+    assert!(
+        stderr.contains(r#"the database has "tank 3.0 m", "tank 4.0 m", "tank empty""#),
+        "{stderr}"
+    );
+    // A loading computer's 1.6 m with the tank at 3.0 m: 2.1 m on the axis, "Test condition".
+    let out = run(
+        &[
+            "--device-state",
+            "tank 3.0 m",
+            "--gm-includes-tank-free-surface",
+        ],
+        "1.6",
+    );
+    let stdout = text(&out.stdout);
+    assert!(
+        stdout.contains(
+            r#""Test condition" GM 2.00 m (ship 1.60 m, 2.10 m without the tank's free surface)"#
+        ),
+        "{stdout}"
+    );
 }
