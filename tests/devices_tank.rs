@@ -15,7 +15,7 @@ use paroll::ship::{AntiRollingDevice, DeviceKind, FlumeTankConfig, Ship, UTubeTa
 use paroll::timedomain::input::WaveInput;
 use paroll::timedomain::model::{ModelOptions, MotionModel, RollDampingChoice};
 use paroll::timedomain::restoring::SectionRestoring;
-use paroll::timedomain::simulate::{Observer, RunStatus, SimulationOptions, Simulator};
+use paroll::timedomain::simulate::{Observer, RunOutcome, RunStatus, SimulationOptions, Simulator};
 use paroll::units::G;
 use paroll::waves::{EncounterComponent, EncounterField};
 use std::f64::consts::PI;
@@ -109,8 +109,9 @@ fn options() -> ModelOptions {
 }
 
 /// The barge with `device`, its model at rest with the roll inertia ×`heavy` (a ship that
-/// is effectively held), and the free run from a heel of 2°: the fluid coordinate's period.
-fn free_tank_period(device: AntiRollingDevice, heavy: f64) -> (f64, f64) {
+/// is effectively held), and the free run from a heel of `heel_deg`: the samples of roll and
+/// of the fluid coordinate, the tank's natural period (s), and how the run ended.
+fn free_tank_run(device: AntiRollingDevice, heavy: f64, heel_deg: f64) -> (Dof, f64, RunOutcome) {
     let dir = tempfile::tempdir().unwrap();
     let (mut ship, cond) = barge::box_barge(dir.path(), 60.0, 12.0, 6.0, 3.0, 1.0, 4.8);
     ship.file.anti_rolling.push(device);
@@ -126,7 +127,7 @@ fn free_tank_period(device: AntiRollingDevice, heavy: f64) -> (f64, f64) {
     let opts = SimulationOptions {
         dt_s: 0.05,
         duration_s: 120.0,
-        initial_heel_rad: 2f64.to_radians(),
+        initial_heel_rad: heel_deg.to_radians(),
         ..SimulationOptions::default()
     };
     let mut input = WaveInput::new(&calm(), &model, &rest, &cond.pose, opts.dt_s).unwrap();
@@ -135,7 +136,7 @@ fn free_tank_period(device: AntiRollingDevice, heavy: f64) -> (f64, f64) {
         roll: vec![],
         q: vec![],
     };
-    sim.run_observed(&mut input, 0.0, &opts, &mut obs).unwrap();
+    let out = sim.run_observed(&mut input, 0.0, &opts, &mut obs).unwrap();
     let roll_range = obs
         .roll
         .iter()
@@ -145,7 +146,43 @@ fn free_tank_period(device: AntiRollingDevice, heavy: f64) -> (f64, f64) {
         "the ship is held: roll moved {roll_range:e} rad"
     );
     let tank = model.devices.tank.as_ref().unwrap().2;
-    (mean_period(&obs.q, opts.dt_s), tank.natural_period_s())
+    (obs, tank.natural_period_s(), out)
+}
+
+/// [`free_tank_run`] from 2°: the fluid coordinate's period and the tank's natural period, s.
+fn free_tank_period(device: AntiRollingDevice, heavy: f64) -> (f64, f64) {
+    let (obs, natural_s, _) = free_tank_run(device, heavy, 2.0);
+    (mean_period(&obs.q, 0.05), natural_s)
+}
+
+/// Sec 1 [3.2.6]: a U-tube's model holds while both reservoirs keep fluid and room, |τ| below
+/// 2·s_max/w (s_max = min(level − duct height, reservoir height − level) = 1.5 m, w = 9 m:
+/// 0.333 rad for the barge's tank). Held at a heel φ₀ without damping, the fluid swings from
+/// τ = 0 to 2φ₀: from 2° the run stays inside (ratio 4°/19.1° = 0.21), from 12° it passes the
+/// limit (24°/19.1° = 1.26), and the run's `model_limit_ratio` says so, as the commands warn.
+#[test]
+fn a_u_tube_beyond_its_geometry_is_reported() {
+    let device = || AntiRollingDevice {
+        kind: DeviceKind::Tank,
+        description: "U-tube".into(),
+        u_tube: Some(barge_u_tube(0.0)),
+        ..Default::default()
+    };
+    let tau_limit = 2.0 * (2.0f64 - 0.5).min(4.0 - 2.0) / 9.0;
+    for (heel_deg, inside) in [(2.0, true), (12.0, false)] {
+        let (obs, _, out) = free_tank_run(device(), 1e8, heel_deg);
+        let peak = obs.q.iter().fold(0.0f64, |m, t| m.max(t.abs()));
+        let expected = 2.0 * heel_deg.to_radians() / tau_limit;
+        eprintln!(
+            "heel {heel_deg}°: fluid peak {:.2}°, limit {:.2}°, ratio {:.3} (2φ₀/τ_max {expected:.3})",
+            peak.to_degrees(),
+            tau_limit.to_degrees(),
+            out.model_limit_ratio
+        );
+        assert!((out.model_limit_ratio - peak / tau_limit).abs() < 1e-9);
+        assert!((out.model_limit_ratio / expected - 1.0).abs() < 0.01);
+        assert_eq!(out.model_limit_ratio < 1.0, inside);
+    }
 }
 
 /// With the ship held (roll inertia × 10⁸) and no damping, the U-tube fluid started from rest

@@ -56,6 +56,11 @@ pub struct LevelResult {
     pub estimate: Option<MaximumEstimate>,
     /// Runs stopped at the capsize heel.
     pub capsized: usize,
+    /// Runs in which a load left its model ([`crate::timedomain::simulate::RunOutcome::model_limit_ratio`] above 1: an
+    /// anti-roll tank's fluid beyond the angle at which a reservoir empties or fills).
+    pub beyond_model_limit: usize,
+    /// The largest [`crate::timedomain::simulate::RunOutcome::model_limit_ratio`] of the level's runs (0 without a tank).
+    pub model_limit_ratio: f64,
     /// Why the level has no result, when a run failed.
     pub failure: Option<String>,
 }
@@ -64,6 +69,8 @@ pub struct LevelResult {
 struct LevelRuns {
     maxima_rad: Vec<f64>,
     capsized: usize,
+    beyond_model_limit: usize,
+    model_limit_ratio: f64,
 }
 
 /// Runs every realization of `reals` at level `hs_m` with the integrator `sim` of speed index
@@ -79,7 +86,7 @@ fn run_level(
     hs_m: f64,
     options: &SimulationOptions,
 ) -> Result<LevelRuns, String> {
-    let runs: Vec<Result<(f64, bool), String>> = reals
+    let runs: Vec<Result<(f64, bool, f64), String>> = reals
         .par_iter()
         .enumerate()
         .map(|(r, real)| {
@@ -114,20 +121,25 @@ fn run_level(
                     m
                 },
                 capsized,
+                outcome.model_limit_ratio,
             ))
         })
         .collect();
     let mut maxima_rad = Vec::with_capacity(runs.len());
-    let mut capsized = 0;
+    let (mut capsized, mut beyond_model_limit, mut model_limit_ratio) = (0, 0, 0.0f64);
     for r in runs {
-        let (m, c) = r?;
+        let (m, c, ratio) = r?;
         maxima_rad.push(m);
         capsized += usize::from(c);
+        beyond_model_limit += usize::from(ratio > 1.0);
+        model_limit_ratio = model_limit_ratio.max(ratio);
     }
     maxima_rad.sort_by(|a, b| a.total_cmp(b));
     Ok(LevelRuns {
         maxima_rad,
         capsized,
+        beyond_model_limit,
+        model_limit_ratio,
     })
 }
 
@@ -206,6 +218,8 @@ pub fn assess_block(
             let status = statuses[i];
             let run = runs[i].take();
             let capsized = run.as_ref().map_or(0, |r| r.capsized);
+            let beyond_model_limit = run.as_ref().map_or(0, |r| r.beyond_model_limit);
+            let model_limit_ratio = run.as_ref().map_or(0.0, |r| r.model_limit_ratio);
             let maxima = run.map(|r| r.maxima_rad).unwrap_or_default();
             let outcome = match (&failures[i], status) {
                 (Some(_), _) => LevelOutcome::Failed,
@@ -231,8 +245,110 @@ pub fn assess_block(
                 maxima_deg: maxima.iter().map(|x| x.to_degrees()).collect(),
                 estimate: estimates[i].take(),
                 capsized,
+                beyond_model_limit,
+                model_limit_ratio,
                 failure,
             }
         })
         .collect())
+}
+
+/// A tally of the runs that left a load's model (an anti-roll tank's fluid beyond the angle at
+/// which a reservoir empties or fills, Sec 1 [3.2.6]), for the commands' warning.
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct ModelLimitTally {
+    /// Runs beyond the limit.
+    pub runs_beyond: usize,
+    /// Runs counted.
+    pub runs: usize,
+    /// Cells (blocks) with at least one run beyond.
+    pub cells_beyond: usize,
+    /// The largest ratio, and where: (ratio, Hs m, speed kn, heading deg).
+    pub worst: (f64, f64, f64, f64),
+}
+
+impl ModelLimitTally {
+    /// Adds the levels of the cell (block) at `speed_kn`, `heading_deg`.
+    pub fn add(&mut self, speed_kn: f64, heading_deg: f64, levels: &[LevelResult]) {
+        let mut hit = false;
+        for l in levels {
+            self.runs += l.maxima_deg.len();
+            self.runs_beyond += l.beyond_model_limit;
+            hit |= l.beyond_model_limit > 0;
+            if l.model_limit_ratio > self.worst.0 {
+                self.worst = (l.model_limit_ratio, l.hs_m, speed_kn, heading_deg);
+            }
+        }
+        self.cells_beyond += usize::from(hit);
+    }
+
+    /// Both tallies together.
+    pub fn merge(mut self, o: ModelLimitTally) -> ModelLimitTally {
+        self.runs += o.runs;
+        self.runs_beyond += o.runs_beyond;
+        self.cells_beyond += o.cells_beyond;
+        if o.worst.0 > self.worst.0 {
+            self.worst = o.worst;
+        }
+        self
+    }
+
+    /// The warning, `None` when every run stayed inside the model.
+    pub fn warning(&self) -> Option<String> {
+        let (r, hs, v, b) = self.worst;
+        (self.runs_beyond > 0).then(|| {
+            format!(
+                "the anti-roll tank's fluid passed its geometric limit (a reservoir emptied or \
+                 filled: outside the tank model, src/devices/mod.rs) in {} of {} runs, {} \
+                 cell(s), up to {r:.2}× the limit angle (Hs {hs} m, {v} kn, β {b}°): θsh there is \
+                 not reliable (a larger reservoir or another fill is needed)",
+                self.runs_beyond, self.runs, self.cells_beyond
+            )
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn level(hs_m: f64, runs: usize, beyond: usize, ratio: f64) -> LevelResult {
+        LevelResult {
+            hs_m,
+            status: HsStatus::Known { roll_rad: 0.1 },
+            outcome: LevelOutcome::Simulated,
+            theta_sh_deg: Some(5.0),
+            forbidden: false,
+            maxima_deg: vec![5.0; runs],
+            estimate: None,
+            capsized: 0,
+            beyond_model_limit: beyond,
+            model_limit_ratio: ratio,
+            failure: None,
+        }
+    }
+
+    #[test]
+    fn the_tally_counts_runs_and_cells_beyond_the_model() {
+        let mut a = ModelLimitTally::default();
+        a.add(
+            0.0,
+            180.0,
+            &[level(5.0, 20, 0, 0.8), level(7.0, 20, 3, 1.4)],
+        );
+        a.add(5.0, 180.0, &[level(5.0, 20, 0, 0.9)]);
+        assert_eq!((a.runs, a.runs_beyond, a.cells_beyond), (60, 3, 1));
+        assert!(ModelLimitTally::default().warning().is_none());
+        let mut b = ModelLimitTally::default();
+        b.add(20.0, 45.0, &[level(6.0, 20, 1, 1.1)]);
+        let m = a.merge(b);
+        assert_eq!((m.runs, m.runs_beyond, m.cells_beyond), (80, 4, 2));
+        let w = m.warning().expect("warning");
+        assert!(
+            w.contains(
+                "in 4 of 80 runs, 2 cell(s), up to 1.40× the limit angle (Hs 7 m, 0 kn, β 180°)"
+            ),
+            "{w}"
+        );
+    }
 }

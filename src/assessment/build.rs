@@ -16,7 +16,7 @@
 //! The header stores everything that changes a number (the grid's options, the ship file's
 //! SHA-256, the software version), so a resume or a merge with other options is refused.
 
-use super::block::{LevelOutcome, LevelResult, assess_block};
+use super::block::{LevelOutcome, LevelResult, ModelLimitTally, assess_block};
 use super::grid::{Block, Grid};
 use super::prepared::PreparedCondition;
 use crate::database::{
@@ -138,6 +138,10 @@ pub struct BuildSummary {
     pub wall_s: f64,
     /// Threads used.
     pub threads: usize,
+    /// The runs of this invocation that left a load's model (an anti-roll tank's fluid beyond
+    /// its geometric limit; [`ModelLimitTally::warning`]); the journal of a resumed build does
+    /// not keep it.
+    pub model_limit: ModelLimitTally,
     /// Simulated hours per core-second of this invocation.
     pub realization_hours_per_core_second: f64,
 }
@@ -348,6 +352,7 @@ fn summary_of_file(
         wall_s: start.elapsed().as_secs_f64(),
         threads: rayon::current_num_threads(),
         realization_hours_per_core_second: 0.0,
+        model_limit: ModelLimitTally::default(),
     }
 }
 
@@ -476,7 +481,7 @@ pub fn build_database(
         })
         .collect();
     let journal = Mutex::new(journal);
-    let new_records: Vec<(JournalRecord, f64)> = pending
+    let new_records: Vec<(JournalRecord, f64, ModelLimitTally)> = pending
         .par_iter()
         .map(|b| {
             let prep = prepared[b.state * ng + b.condition].as_ref();
@@ -505,15 +510,22 @@ pub fn build_database(
                     * (opts.simulation.duration_s + opts.simulation.ramp_s)
                     / 3600.0
             });
+            let mut tally = ModelLimitTally::default();
+            if let Ok(ls) = &outcome {
+                tally.add(opts.speeds_kn[b.speed], opts.headings_deg[b.heading], ls);
+            }
             journal
                 .lock()
                 .map_err(|_| BuildError::Poisoned)?
                 .append(&rec)?;
             progress.block_done(hours);
-            Ok((rec, hours))
+            Ok((rec, hours, tally))
         })
         .collect::<Result<_, BuildError>>()?;
     let simulated_hours: f64 = new_records.iter().map(|r| r.1).sum();
+    let model_limit = new_records
+        .iter()
+        .fold(ModelLimitTally::default(), |a, r| a.merge(r.2));
     let blocks_run = new_records.len();
     records.extend(new_records.into_iter().map(|r| r.0));
     records.sort_by_key(|r| r.block);
@@ -543,6 +555,7 @@ pub fn build_database(
         wall_s: 0.0,
         threads: rayon::current_num_threads(),
         realization_hours_per_core_second: 0.0,
+        model_limit,
     };
     for r in &records {
         for (cell, v) in &r.cells {

@@ -19,7 +19,7 @@ pub mod build;
 pub mod grid;
 pub mod prepared;
 
-pub use block::{LevelOutcome, LevelResult, assess_block};
+pub use block::{LevelOutcome, LevelResult, ModelLimitTally, assess_block};
 pub use prepared::{CaseKey, PreparedCondition};
 
 use crate::plots::polar::PolarCell;
@@ -204,6 +204,12 @@ pub fn assess(
         .filter(|l| !l.maxima_deg.is_empty())
         .count();
     let total = cells.len() * hs_m.len();
+    let mut warnings = prep.warnings();
+    let mut tally = block::ModelLimitTally::default();
+    for c in &cells {
+        tally.add(c.speed_kn, c.heading_deg, &c.levels);
+    }
+    warnings.extend(tally.warning());
     Ok(Assessment {
         condition: cond.name.clone(),
         gm_m: cond.gm_m,
@@ -214,6 +220,6 @@ pub fn assess(
         simulated_hours: hour(simulated),
         saved_hours: hour(total - simulated),
         wall_s: start.elapsed().as_secs_f64(),
-        warnings: prep.warnings(),
+        warnings,
     })
 }

@@ -244,6 +244,9 @@ fn print_summary(s: &BuildSummary, shard: Option<&ShardInfo>) {
         s.threads,
         s.realization_hours_per_core_second
     );
+    if let Some(w) = s.model_limit.warning() {
+        println!("  warning: {w}");
+    }
 }
 
 /// Runs `paroll build-db`.

@@ -70,7 +70,9 @@
 //!
 //! Not modelled for either tank: the coupling to sway and yaw (not in the solver), the change
 //! of effective gravity with heave acceleration, the tank emptying a reservoir (|τ| beyond
-//! [`TankCoefficients::tau_max_rad`], reported by [`Devices::tank_limit_exceeded`]).
+//! [`TankCoefficients::tau_max_rad`]: every run reports its largest |τ|/τ_max as
+//! [`crate::timedomain::simulate::RunOutcome::model_limit_ratio`], and the commands warn of the
+//! runs beyond 1).
 //!
 //! The operating guidance of a tank (the filling level by loading condition and roll period,
 //! Sec 1 [3.2.6]) is in [`guidance`].
@@ -538,14 +540,6 @@ pub struct Devices {
     pub fins: Option<Fins>,
 }
 
-impl Devices {
-    /// Whether the tank's fluid angle `tau_rad` is beyond what its geometry allows (a
-    /// reservoir empty or the fluid at the top: outside the model).
-    pub fn tank_limit_exceeded(&self, tau_rad: f64) -> bool {
-        self.tank.is_some_and(|t| tau_rad.abs() > t.tau_max_rad)
-    }
-}
-
 impl Load for Devices {
     #[inline(always)]
     fn n_dofs(&self) -> usize {
@@ -567,6 +561,14 @@ impl Load for Devices {
         self.fins
             .as_ref()
             .map_or(0.0, |f| 1.0 / f.config.actuator_time_constant_s)
+    }
+    /// The tank's |τ| over the angle at which a reservoir empties or fills
+    /// ([`TankCoefficients::tau_max_rad`]); 0 without a tank.
+    fn model_limit_ratio(&self, slot: Slot, y: &[f64]) -> f64 {
+        match (&self.tank, y.get(slot.dof)) {
+            (Some(t), Some(tau)) => tau.abs() / t.tau_max_rad,
+            _ => 0.0,
+        }
     }
     #[inline(always)]
     fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {

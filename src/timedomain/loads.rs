@@ -132,6 +132,13 @@ pub trait Load {
     /// Adds the generalised force at `stage` to `force` and writes the derivative of the own
     /// first-order states to `dy` (whole-layout slices; own parts at `slot`).
     fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]);
+    /// How far the whole-layout state `y` is towards the edge of this load's model: the
+    /// largest ratio of an own coordinate to the value where the model stops holding (above 1:
+    /// outside it, e.g. a U-tube's fluid angle beyond the angle at which a reservoir empties or
+    /// fills); 0 for a load without such a limit.
+    fn model_limit_ratio(&self, _slot: Slot, _y: &[f64]) -> f64 {
+        0.0
+    }
 }
 
 /// Two loads are one: their states follow each other (`A` first), their forces add. Nest pairs
@@ -156,6 +163,12 @@ impl<A: Load, B: Load> Load for (A, B) {
     fn eval(&self, stage: &Stage<'_>, slot: Slot, dy: &mut [f64], force: &mut [f64]) {
         self.0.eval(stage, slot, dy, force);
         self.1.eval(stage, slot.after(&self.0), dy, force);
+    }
+    #[inline]
+    fn model_limit_ratio(&self, slot: Slot, y: &[f64]) -> f64 {
+        self.0
+            .model_limit_ratio(slot, y)
+            .max(self.1.model_limit_ratio(slot.after(&self.0), y))
     }
 }
 
@@ -681,5 +694,9 @@ impl Load for ShipLoads<'_> {
             dy,
             force,
         );
+    }
+    fn model_limit_ratio(&self, slot: Slot, y: &[f64]) -> f64 {
+        self.devices
+            .model_limit_ratio(slot.after(&self.radiation).after(&self.speed), y)
     }
 }

@@ -429,6 +429,7 @@ impl<'a, L: Load> Simulator<'a, L> {
         let mut outcome = RunOutcome {
             status: RunStatus::Completed,
             simulated_s: 0.0,
+            model_limit_ratio: 0.0,
         };
         input.sample(0, &mut w[0], &mut g[0], &mut d[0]);
         for step in 0..total {
@@ -436,6 +437,9 @@ impl<'a, L: Load> Simulator<'a, L> {
             if step >= ramp_steps && (step - ramp_steps).is_multiple_of(every as u64) {
                 observer.observe(y[0], y[1], y[2]);
                 observer.observe_state(&y);
+                outcome.model_limit_ratio = outcome
+                    .model_limit_ratio
+                    .max(self.loads.model_limit_ratio(first_slot(self.n_q), &y));
             }
             let j = 2 * step;
             input.sample(j + 1, &mut w[1], &mut g[1], &mut d[1]);
@@ -578,6 +582,10 @@ pub struct RunOutcome {
     pub status: RunStatus,
     /// Simulated time including the ramp, s.
     pub simulated_s: f64,
+    /// The largest [`Load::model_limit_ratio`] over the record's samples: above 1 a load's
+    /// coordinate left its model (an anti-roll tank's fluid beyond the angle at which a
+    /// reservoir empties or fills); 0 without such a load.
+    pub model_limit_ratio: f64,
 }
 
 /// The roll record reduced on the fly to its absolute maximum (Sec 1 [3.3.3]): what a cell of
