@@ -67,6 +67,8 @@ mod memory;
 mod readme;
 #[path = "restoring.rs"]
 mod restoring;
+#[path = "restoring_beam.rs"]
+mod restoring_beam;
 #[path = "restoring_panels.rs"]
 mod restoring_panels;
 #[path = "rules.rs"]

@@ -179,6 +179,13 @@ pub(super) fn about_g(
 /// touched), gives per unit length f_y = −ρg·g·∫z dA and m_x = −ρg·g·∫(y² − z²) dA on the
 /// mean wetted section. Without it the roll excitation of a low-GM ship in beam seas is tens of
 /// per cent too high (the lateral-force lever partly cancels the waterplane term, as in GM).
+///
+/// Taken on the mean upright section, it does not heel or heave with the ship: its vertical
+/// force −ρg·g·∫y dA, zero upright, is missing on the heeled section, so the heave–roll
+/// coupling dF_z/dφ of the sections is 30 % above the panels' in the 2:1 beam wave of
+/// `tests/restoring_beam.rs` (the bilinear head on the instantaneous section gives the panels'
+/// within 1 %); it changes nothing of the GM in the wave (docs/timedomain.md, "Sections against
+/// panels, statistically").
 #[derive(Debug, Clone)]
 struct TransverseDecay {
     /// ∫ z dA · Δx, m⁴ (earth z, negative).
