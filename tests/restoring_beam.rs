@@ -266,7 +266,9 @@ struct Decomposition {
 }
 
 impl Decomposition {
-    /// From `load(heel_rad, phase index)` = [F_z, M_x about G] over ρg∇.
+    /// From `load(heel_rad, phase index)` = [F_z, M_x about G] over ρg∇, at ±5° of heel
+    /// (±2° gives the same roll in `beam_wave_at_two_to_one_roll_with_the_panels_gm` within
+    /// 2 %).
     fn of(mut load: impl FnMut(f64, usize) -> [f64; 2]) -> Decomposition {
         let d = 5f64.to_radians();
         let (mut mx0, mut gm, mut dfz) = (Vec::new(), Vec::new(), Vec::new());
@@ -527,5 +529,122 @@ fn beam_wave_at_two_to_one_attribution() {
         let share = (first(&planar.gm) - first(&d.gm)) / excess;
         println!("share of the GM-swing excess taken by the exact head {name}: {share:.2}");
         assert!((0.33..0.67).contains(&share), "{name}: {share}");
+    }
+}
+
+/// A roll moment −ΔGM(t)·ρg∇·φ and a heave force −Δ(dF_z/dφ)(t)·ρg∇·φ added to the sections: the
+/// difference of the panels' decomposition from the sections' (harmonics 0–2 over the period of
+/// the regular wave, crest on the centreline at t = 0), scaled by the ramp.
+struct TowardPanels {
+    gm: [[(f64, f64); 3]; 2],
+    dfz: Option<[[(f64, f64); 3]; 2]>,
+    weight_n: f64,
+    height_m: f64,
+    /// Also the panels' mean GM in the wave (else each keeps its own).
+    mean: bool,
+}
+
+impl TowardPanels {
+    fn series(h: &[(f64, f64); 3], wt: f64) -> f64 {
+        h[0].0 + h[1].0 * (wt - h[1].1).cos() + h[2].0 * (2.0 * wt - h[2].1).cos()
+    }
+}
+
+impl Load for TowardPanels {
+    fn eval(&self, stage: &Stage<'_>, _slot: Slot, _dy: &mut [f64], force: &mut [f64]) {
+        let wt = 2.0 * PI * stage.t_s / PERIOD_S;
+        let r = stage.sea.scale / self.height_m;
+        let phi = stage.q(1);
+        let [s, p] = &self.gm;
+        // The mean GM is each restoring's own (its calm GM): only the wave's part is moved.
+        let own = if self.mean { 0.0 } else { s[0].0 - p[0].0 };
+        let d_gm = Self::series(s, wt) - Self::series(p, wt) - own;
+        force[1] += r * d_gm * self.weight_n * phi;
+        if let Some([s, p]) = &self.dfz {
+            force[0] -= r * (Self::series(s, wt) - Self::series(p, wt)) * self.weight_n * phi;
+        }
+    }
+}
+
+/// The roll in the 2:1 beam wave (0 kn, 2° initial heel, 1200 s, as in docs/timedomain.md) by
+/// sections, by panels, and by sections with the panels' GM in the wave (mean and swing, and
+/// then the coupling too) put in the place of their own: the decomposition accounts for the
+/// difference of the roll (`cargo test --release --test suite restoring_beam -- --ignored
+/// --nocapture`).
+#[test]
+#[ignore = "a minute in release: cargo test --release --test suite restoring_beam -- --ignored --nocapture"]
+fn beam_wave_at_two_to_one_roll_with_the_panels_gm() {
+    use paroll::timedomain::restoring::RestoringRef;
+    let c = Case::new();
+    let field = beam_wave();
+    let opts = SimulationOptions {
+        duration_s: 1200.0,
+        initial_heel_rad: 2f64.to_radians(),
+        ..SimulationOptions::default()
+    };
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let prep = PreparedCondition::new(
+        &c.ship,
+        &c.condition,
+        &c.sections,
+        &[0.0],
+        &ModelOptions::default(),
+    )
+    .expect("model");
+    let pprep = PreparedCondition::new(
+        &c.ship,
+        &c.condition,
+        RestoringRef::Panels(&c.sections, &c.panels),
+        &[0.0],
+        &ModelOptions::default(),
+    )
+    .expect("model");
+    let weight_n = prep.model(0).mass_kg * G;
+    for height_m in [4.0, 6.0] {
+        let (_, [sections, _, panels]) = solver_decompositions(&c, height_m);
+        let roll = |p: &PreparedCondition<'_>, extra: Option<TowardPanels>| {
+            let sim = p.simulators().expect("simulator").remove(0);
+            let mut input = p.wave_input(&field, 0, opts.dt_s).expect("input");
+            let rec = match extra {
+                None => sim.run(&mut input, height_m, &opts),
+                Some(e) => sim
+                    .with_load(e)
+                    .expect("load")
+                    .run(&mut input, height_m, &opts),
+            }
+            .expect("run");
+            rms(&rec.roll_rad).to_degrees()
+        };
+        let toward = |mean: bool, dfz: bool| TowardPanels {
+            gm: [sections.gm, panels.gm],
+            dfz: dfz.then_some([sections.dfz, panels.dfz]),
+            weight_n,
+            height_m,
+            mean,
+        };
+        let by_sections = roll(&prep, None);
+        let swing = roll(&prep, Some(toward(false, false)));
+        let gm = roll(&prep, Some(toward(true, false)));
+        let gm_coupling = roll(&prep, Some(toward(true, true)));
+        let by_panels = roll(&pprep, None);
+        println!(
+            "H {height_m} m, rms roll: sections {by_sections:.3}°, with the panels' GM swing \
+             {swing:.3}°, with their GM (mean and swing) {gm:.3}°, and their coupling \
+             {gm_coupling:.3}°; panels {by_panels:.3}°"
+        );
+        // Measured: sections 1.819° and 2.773°, panels 1.373° and 2.056° (1.32–1.35 times);
+        // with the panels' GM in the wave the sections roll 1.391° and 2.068° (+1.3 %, +0.6 %),
+        // with the coupling too 1.375° and 2.022° (+0.1 %, −1.7 %). The GM swing alone
+        // over-corrects (1.085°, 1.463°): the 2.6–3.0 cm of mean GM the sections have more in
+        // the wave detune the 2:1 resonance.
+        assert!(by_sections / by_panels > 1.25, "H {height_m} m");
+        assert!(
+            (gm / by_panels - 1.0).abs() < 0.03,
+            "H {height_m} m: {gm}° against {by_panels}°"
+        );
+        assert!(
+            (gm_coupling / by_panels - 1.0).abs() < 0.03,
+            "H {height_m} m: {gm_coupling}° against {by_panels}°"
+        );
     }
 }
