@@ -267,8 +267,8 @@ struct Decomposition {
 
 impl Decomposition {
     /// From `load(heel_rad, phase index)` = [F_z, M_x about G] over ρg∇, at ±5° of heel
-    /// (±2° gives the same roll in `beam_wave_at_two_to_one_roll_with_the_panels_gm` within
-    /// 2 %).
+    /// (from ±2° the roll of `beam_wave_at_two_to_one_roll_with_the_panels_gm` is the same
+    /// within 2.1 %).
     fn of(mut load: impl FnMut(f64, usize) -> [f64; 2]) -> Decomposition {
         let d = 5f64.to_radians();
         let (mut mx0, mut gm, mut dfz) = (Vec::new(), Vec::new(), Vec::new());
@@ -322,18 +322,26 @@ impl AlongHeave {
     }
 }
 
-/// The heave of the ship in the wave of height `height_m` (simulated by sections, upright) and
-/// the decompositions of the solver's loads along it: sections as solved, sections without the
-/// transverse-decay correction, panels (2 052).
-fn solver_decompositions(c: &Case, height_m: f64) -> (AlongHeave, [Decomposition; 3]) {
-    let prep = PreparedCondition::new(
+/// The motion model of the App 3 condition at 0 kn with the sectional restoring.
+fn sectional_model(c: &Case) -> PreparedCondition<'_> {
+    PreparedCondition::new(
         &c.ship,
         &c.condition,
         &c.sections,
         &[0.0],
         &ModelOptions::default(),
     )
-    .expect("model");
+    .expect("model")
+}
+
+/// The heave of the ship in the wave of height `height_m` (simulated by sections, upright) and
+/// the decompositions of the solver's loads along it: sections as solved, sections without the
+/// transverse-decay correction, panels (2 052).
+fn solver_decompositions(
+    c: &Case,
+    prep: &PreparedCondition<'_>,
+    height_m: f64,
+) -> (AlongHeave, [Decomposition; 3]) {
     let sims = prep.simulators().expect("simulator");
     let eq = sims[0].equilibrium();
     let model = prep.model(0);
@@ -438,13 +446,14 @@ fn first(h: &[(f64, f64); 3]) -> f64 {
     h[1].0
 }
 
-/// The App 3 ship in the 2:1 regular beam wave, H 4 m, 0 kn, along the heave it has there:
+/// The App 3 ship in the 2:1 regular beam wave, H 4 and 6 m, 0 kn, along the heave it has there:
 /// what the sections get right against the panels, and the GM swing they over-state.
 #[test]
 fn beam_wave_at_two_to_one_sections_and_panels() {
     let c = Case::new();
+    let prep = sectional_model(&c);
     for height_m in [4.0, 6.0] {
-        let (_, [sections, no_corr, panels]) = solver_decompositions(&c, height_m);
+        let (_, [sections, no_corr, panels]) = solver_decompositions(&c, &prep, height_m);
         // The direct roll moment of the sections with the decay correction is the panels' within
         // 5 % (measured −4 %; without the correction +41 %), the mean GM within 5 cm (measured
         // 2.6 cm).
@@ -477,7 +486,8 @@ fn beam_wave_at_two_to_one_attribution() {
     let c = Case::new();
     // The 2:1 runs of docs/timedomain.md at H 4 m.
     let height_m = 4.0;
-    let (along, [_, no_corr, panels]) = solver_decompositions(&c, height_m);
+    let prep = sectional_model(&c);
+    let (along, [_, no_corr, panels]) = solver_decompositions(&c, &prep, height_m);
     let vol = c.condition.volume_m3;
     let heads = [
         (Head::Exact, "grid: exact head"),
@@ -583,14 +593,7 @@ fn beam_wave_at_two_to_one_roll_with_the_panels_gm() {
         ..SimulationOptions::default()
     };
     let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-    let prep = PreparedCondition::new(
-        &c.ship,
-        &c.condition,
-        &c.sections,
-        &[0.0],
-        &ModelOptions::default(),
-    )
-    .expect("model");
+    let prep = sectional_model(&c);
     let pprep = PreparedCondition::new(
         &c.ship,
         &c.condition,
@@ -601,7 +604,7 @@ fn beam_wave_at_two_to_one_roll_with_the_panels_gm() {
     .expect("model");
     let weight_n = prep.model(0).mass_kg * G;
     for height_m in [4.0, 6.0] {
-        let (_, [sections, _, panels]) = solver_decompositions(&c, height_m);
+        let (_, [sections, _, panels]) = solver_decompositions(&c, &prep, height_m);
         let roll = |p: &PreparedCondition<'_>, extra: Option<TowardPanels>| {
             let sim = p.simulators().expect("simulator").remove(0);
             let mut input = p.wave_input(&field, 0, opts.dt_s).expect("input");
