@@ -254,7 +254,8 @@ pub fn assess_block(
 }
 
 /// A tally of the runs that left a load's model (an anti-roll tank's fluid beyond the angle at
-/// which a reservoir empties or fills, Sec 1 [3.2.6]), for the commands' warning.
+/// which a U-tube's reservoir empties or fills, or a flume's first sloshing mode reaches the
+/// tank's bottom or top; Sec 1 [3.2.6]), for the commands' warning.
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct ModelLimitTally {
     /// Runs beyond the limit.
@@ -298,8 +299,9 @@ impl ModelLimitTally {
         let (r, hs, v, b) = self.worst;
         (self.runs_beyond > 0).then(|| {
             format!(
-                "the anti-roll tank's fluid passed its geometric limit (a reservoir emptied or \
-                 filled: outside the tank model, src/devices/mod.rs) in {} of {} runs, {} \
+                "the anti-roll tank's fluid passed its geometric limit (a U-tube's reservoir \
+                 emptied or filled, a flume's wave reached its bottom or top: outside the tank \
+                 model, src/devices/mod.rs) in {} of {} runs, {} \
                  cell(s), up to {r:.2}× the limit angle (Hs {hs} m, {v} kn, β {b}°): θsh there is \
                  not reliable (a larger reservoir or another fill is needed)",
                 self.runs_beyond, self.runs, self.cells_beyond

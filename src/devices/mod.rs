@@ -562,8 +562,9 @@ impl Load for Devices {
             .as_ref()
             .map_or(0.0, |f| 1.0 / f.config.actuator_time_constant_s)
     }
-    /// The tank's |τ| over the angle at which a reservoir empties or fills
-    /// ([`TankCoefficients::tau_max_rad`]); 0 without a tank.
+    /// The tank's |τ| over the angle where its model stops holding
+    /// ([`TankCoefficients::tau_max_rad`]: a U-tube's reservoir empty or full, a flume's first
+    /// mode reaching the bottom or the top); 0 without a tank.
     fn model_limit_ratio(&self, slot: Slot, y: &[f64]) -> f64 {
         match (&self.tank, y.get(slot.dof)) {
             (Some(t), Some(tau)) => tau.abs() / t.tau_max_rad,
