@@ -131,6 +131,62 @@ fn states(log: &Log, name: &str) -> Vec<(Instant, String)> {
     out
 }
 
+/// Starts `paroll daemon` on database `db` with the broker on `port` (user paroll-daemon, its
+/// password in a file of `dir`), NMEA over UDP on `nmea_port`, the status every 0.5 s and the
+/// test's own `settings` (TOML tables); returns its stop signal and task.
+fn start_daemon(
+    dir: &Path,
+    db: &Path,
+    port: u16,
+    nmea_port: u16,
+    settings: &str,
+) -> (
+    watch::Sender<bool>,
+    tokio::task::JoinHandle<Result<(), daemon::DaemonError>>,
+) {
+    let pwfile = dir.join("daemon.pw");
+    std::fs::write(&pwfile, "daemon-secret\n").expect("pw");
+    let cfg = DaemonConfig::from_toml(
+        &format!(
+            r#"
+[database]
+path = "{db}"
+watch_interval_s = 0.5
+{settings}
+[[nmea.sources]]
+name = "bridge-lan"
+kind = "udp"
+bind = "127.0.0.1:{nmea_port}"
+[mqtt]
+port = {port}
+username = "paroll-daemon"
+password_file = "{pw}"
+[status]
+interval_s = 0.5
+"#,
+            db = db.display(),
+            pw = pwfile.display()
+        ),
+        Path::new("test.toml"),
+    )
+    .expect("config");
+    let (stop_tx, stop_rx) = watch::channel(false);
+    let (reload_tx, reload_rx) = mpsc::channel(1);
+    // The reload sender lives as long as the task: a closed channel is not a reload.
+    let d = tokio::spawn(async move {
+        let _reload = reload_tx;
+        daemon::run(
+            cfg,
+            Control {
+                shutdown: stop_rx,
+                reload: reload_rx,
+            },
+        )
+        .await
+    });
+    (stop_tx, d)
+}
+
 #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
 async fn daemon_end_to_end_through_mosquitto() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -167,46 +223,20 @@ async fn daemon_end_to_end_through_mosquitto() {
         .await
         .expect("publish");
 
-    let pwfile = dir.path().join("daemon.pw");
-    std::fs::write(&pwfile, "daemon-secret\n").expect("pw");
-    let cfg = DaemonConfig::from_toml(
-        &format!(
-            r#"
-[database]
-path = "{db}"
-watch_interval_s = 0.5
+    let (stop_tx, d) = start_daemon(
+        dir.path(),
+        &db,
+        port,
+        nmea_port,
+        r#"
 [alerts]
 min_active_s = 1.0
 [inputs]
 startup_grace_s = 0.5
 [nmea.policy]
 stale_after_s = 1.5
-[[nmea.sources]]
-name = "bridge-lan"
-kind = "udp"
-bind = "127.0.0.1:{nmea_port}"
-[mqtt]
-port = {port}
-username = "paroll-daemon"
-password_file = "{pw}"
-[status]
-interval_s = 0.5
 "#,
-            db = db.display(),
-            pw = pwfile.display()
-        ),
-        Path::new("test.toml"),
-    )
-    .expect("config");
-    let (stop_tx, stop_rx) = watch::channel(false);
-    let (_reload_tx, reload_rx) = mpsc::channel(1);
-    let d = tokio::spawn(daemon::run(
-        cfg,
-        Control {
-            shutdown: stop_rx,
-            reload: reload_rx,
-        },
-    ));
+    );
     let (nav, nav_on) = feeder(nmea_port);
     let set = |c: f64| nav.lock().expect("nav").0 = c;
 
@@ -669,13 +699,12 @@ async fn daemon_takes_the_device_state_from_mqtt() {
         )
         .await
         .expect("publish");
-    let pwfile = dir.path().join("daemon.pw");
-    std::fs::write(&pwfile, "daemon-secret\n").expect("pw");
-    let cfg = DaemonConfig::from_toml(
-        &format!(
-            r#"
-[database]
-path = "{db}"
+    let (stop_tx, d) = start_daemon(
+        dir.path(),
+        &db,
+        port,
+        nmea_port,
+        r#"
 [alerts]
 min_active_s = 0.0
 [inputs]
@@ -684,32 +713,8 @@ startup_grace_s = 0.3
 tank_level_tolerance_m = 0.25
 [nmea.policy]
 stale_after_s = 3.0
-[[nmea.sources]]
-name = "bridge-lan"
-kind = "udp"
-bind = "127.0.0.1:{nmea_port}"
-[mqtt]
-port = {port}
-username = "paroll-daemon"
-password_file = "{pw}"
-[status]
-interval_s = 0.5
 "#,
-            db = db.display(),
-            pw = pwfile.display()
-        ),
-        Path::new("test.toml"),
-    )
-    .expect("config");
-    let (stop_tx, stop_rx) = watch::channel(false);
-    let (_reload_tx, reload_rx) = mpsc::channel(1);
-    let d = tokio::spawn(daemon::run(
-        cfg,
-        Control {
-            shutdown: stop_rx,
-            reload: reload_rx,
-        },
-    ));
+    );
     let (nav, _on) = feeder(nmea_port);
     *nav.lock().expect("nav") = (0.0, 0.0);
     let three = ["tank 3.0 m", "tank 4.0 m", "tank empty"]

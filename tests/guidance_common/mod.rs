@@ -23,6 +23,19 @@ pub fn forbidden(hs_m: f64, speed_kn: f64, heading_deg: f64) -> bool {
     hs_m >= 6.0 && speed_kn <= 5.0 && heading_deg >= 150.0
 }
 
+/// A simulated cell of θsh `th` (deg) from 20 runs, its interval ±10 %.
+fn simulated(th: f32) -> CellValue {
+    CellValue {
+        theta_sh_deg: th,
+        ci_lower_deg: th * 0.9,
+        ci_upper_deg: th * 1.1,
+        gumbel_deg: th,
+        status: CellStatus::Simulated,
+        runs: 20,
+        capsized: 0,
+    }
+}
+
 /// Writes the test database to `path`.
 pub fn write_test_db(path: &Path) {
     let headings: Vec<f64> = (0..=12).map(|i| 15.0 * i as f64).collect();
@@ -69,18 +82,7 @@ pub fn write_test_db(path: &Path) {
                     } else {
                         5.0
                     };
-                    b.set(
-                        d.index(0, 0, t, h, v, k),
-                        CellValue {
-                            theta_sh_deg: th,
-                            ci_lower_deg: th * 0.9,
-                            ci_upper_deg: th * 1.1,
-                            gumbel_deg: th,
-                            status: CellStatus::Simulated,
-                            runs: 20,
-                            capsized: 0,
-                        },
-                    );
+                    b.set(d.index(0, 0, t, h, v, k), simulated(th));
                 }
             }
         }
@@ -184,18 +186,7 @@ pub fn write_device_test_db(path: &Path) {
                     for (v, &speed) in speeds.iter().enumerate() {
                         for (k, &beta) in headings.iter().enumerate() {
                             let th = device_theta(s, g, hs_m, speed, beta);
-                            b.set(
-                                d.index(s, g, t, h, v, k),
-                                CellValue {
-                                    theta_sh_deg: th,
-                                    ci_lower_deg: th * 0.9,
-                                    ci_upper_deg: th * 1.1,
-                                    gumbel_deg: th,
-                                    status: CellStatus::Simulated,
-                                    runs: 20,
-                                    capsized: 0,
-                                },
-                            );
+                            b.set(d.index(s, g, t, h, v, k), simulated(th));
                         }
                     }
                 }
