@@ -257,16 +257,19 @@ impl Lookup {
     /// the same verdict with a larger θsh (a cell without a number counted as +∞), as the
     /// conservative lookup orders cells.
     pub fn is_worse_than(&self, other: &Lookup) -> bool {
-        let key = |l: &Lookup| {
-            if l.theta_sh_deg.is_nan() {
-                f32::INFINITY
-            } else {
-                l.theta_sh_deg
-            }
-        };
-        let (a, b) = (self.verdict.rank(), other.verdict.rank());
-        a > b || (a == b && key(self) > key(other))
+        is_worse(
+            (self.verdict, self.theta_sh_deg),
+            (other.verdict, other.theta_sh_deg),
+        )
     }
+}
+
+/// Whether cell `a` (verdict, θsh deg) is worse than cell `b`: a more severe verdict
+/// ([`Verdict::rank`]), or the same verdict with a larger θsh (NaN, no number, counted as +∞).
+pub fn is_worse(a: (Verdict, f32), b: (Verdict, f32)) -> bool {
+    let key = |t: f32| if t.is_nan() { f32::INFINITY } else { t };
+    let (ra, rb) = (a.0.rank(), b.0.rank());
+    ra > rb || (ra == rb && key(a.1) > key(b.1))
 }
 
 impl Database {

@@ -609,9 +609,7 @@ fn polar_grid(db: &Database, plots: &[Lookup], limit_deg: &[f64]) -> PolarGrid {
             let status = CellStatus::from_u8(st).unwrap_or(CellStatus::NotComputed);
             let th = view.theta_sh_deg[k];
             let v = crate::database::lookup::verdict(status, th, limit);
-            let key = |t: f32| if t.is_nan() { f32::INFINITY } else { t };
-            let (wv, wt) = worst[k];
-            if j == 0 || v.rank() > wv.rank() || (v.rank() == wv.rank() && key(th) > key(wt)) {
+            if j == 0 || crate::database::lookup::is_worse((v, th), worst[k]) {
                 worst[k] = (v, th);
             }
         }

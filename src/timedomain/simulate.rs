@@ -437,9 +437,12 @@ impl<'a, L: Load> Simulator<'a, L> {
             if step >= ramp_steps && (step - ramp_steps).is_multiple_of(every as u64) {
                 observer.observe(y[0], y[1], y[2]);
                 observer.observe_state(&y);
-                outcome.model_limit_ratio = outcome
-                    .model_limit_ratio
-                    .max(self.loads.model_limit_ratio(first_slot(self.n_q), &y));
+                // Only loads with own coordinates (a tank) have a model limit.
+                if self.n_q > 3 {
+                    outcome.model_limit_ratio = outcome
+                        .model_limit_ratio
+                        .max(self.loads.model_limit_ratio(first_slot(self.n_q), &y));
+                }
             }
             let j = 2 * step;
             input.sample(j + 1, &mut w[1], &mut g[1], &mut d[1]);
