@@ -204,24 +204,18 @@ async fn daemon_end_to_end_through_mosquitto() {
     );
     let (radar, _) = client(port, "wave-radar", "radar-secret", &[]);
     let (intruder, _) = client(port, "intruder", "intruder-secret", &[]);
-    radar
-        .publish(
-            "paroll/in/sea-state",
-            QoS::AtLeastOnce,
-            true,
-            br#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0, "source": "test radar"}"#.to_vec(),
-        )
-        .await
-        .expect("publish");
-    radar
-        .publish(
-            "paroll/in/loading",
-            QoS::AtLeastOnce,
-            true,
-            br#"{"condition": "Test condition"}"#.to_vec(),
-        )
-        .await
-        .expect("publish");
+    send_retained(
+        &radar,
+        "paroll/in/sea-state",
+        r#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0, "source": "test radar"}"#,
+    )
+    .await;
+    send_retained(
+        &radar,
+        "paroll/in/loading",
+        r#"{"condition": "Test condition"}"#,
+    )
+    .await;
 
     let (stop_tx, d) = start_daemon(
         dir.path(),
@@ -632,7 +626,18 @@ async fn daemon_over_tls() {
 
 /// Publishes `payload` on `topic` (QoS 1, not retained).
 async fn send(c: &AsyncClient, topic: &str, payload: &str) {
-    c.publish(topic, QoS::AtLeastOnce, false, payload.as_bytes().to_vec())
+    publish(c, topic, payload, false).await;
+}
+
+/// Publishes `payload` on `topic` retained (QoS 1): what a sensor's last value looks like to a
+/// subscriber that comes later.
+async fn send_retained(c: &AsyncClient, topic: &str, payload: &str) {
+    publish(c, topic, payload, true).await;
+}
+
+/// Publishes `payload` on `topic` at QoS 1, retained or not.
+async fn publish(c: &AsyncClient, topic: &str, payload: &str, retain: bool) {
+    c.publish(topic, QoS::AtLeastOnce, retain, payload.as_bytes().to_vec())
         .await
         .expect("publish");
 }
@@ -681,24 +686,18 @@ async fn daemon_takes_the_device_state_from_mqtt() {
     let (intruder, _) = client(port, "intruder", "intruder-secret", &[]);
     // Head seas (waves from 000°, course 000°) at 0 kn, Hs 6 m: forbidden with the tank empty
     // only (tests/guidance_common).
-    radar
-        .publish(
-            "paroll/in/sea-state",
-            QoS::AtLeastOnce,
-            true,
-            br#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0}"#.to_vec(),
-        )
-        .await
-        .expect("publish");
-    radar
-        .publish(
-            "paroll/in/loading",
-            QoS::AtLeastOnce,
-            true,
-            br#"{"condition": "Test condition"}"#.to_vec(),
-        )
-        .await
-        .expect("publish");
+    send_retained(
+        &radar,
+        "paroll/in/sea-state",
+        r#"{"hs_m": 6, "tz_s": 8, "direction_true_deg": 0}"#,
+    )
+    .await;
+    send_retained(
+        &radar,
+        "paroll/in/loading",
+        r#"{"condition": "Test condition"}"#,
+    )
+    .await;
     let (stop_tx, d) = start_daemon(
         dir.path(),
         &db,
